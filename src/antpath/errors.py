@@ -1,0 +1,63 @@
+"""Typed failures, one per case, under one base class.
+
+The CLI turns any :class:`AntpathError` into one line ``antpath: error: ...`` and the
+exception's ``exit_code``; the library raises them so callers can react per case
+(Nav2's planner exceptions are the model).
+
+Examples
+--------
+>>> from antpath.errors import StartOccupied, AntpathError
+>>> issubclass(StartOccupied, AntpathError)
+True
+"""
+
+from __future__ import annotations
+
+#: exit codes of the ``antpath`` command, documented in README and docs/errors.md
+EXIT_FOUND = 0
+EXIT_NO_PATH = 1
+EXIT_BAD_INPUT = 2
+
+
+class AntpathError(Exception):
+    """Base of every error antpath raises on purpose."""
+
+    exit_code = EXIT_BAD_INPUT
+
+
+class InvalidMap(AntpathError, ValueError):
+    """A map file or array that cannot be read as a grid (message says why and where)."""
+
+
+class MapNotFound(InvalidMap, FileNotFoundError):
+    """The map path does not exist and is not a bundled map name."""
+
+
+class UnknownFormat(InvalidMap):
+    """The file extension names no format antpath reads."""
+
+
+class OutsideMap(AntpathError, ValueError):
+    """A start or goal cell lies outside the map."""
+
+
+class StartOccupied(AntpathError, ValueError):
+    """The start cell is blocked (after obstacle inflation, if any)."""
+
+
+class GoalOccupied(AntpathError, ValueError):
+    """The goal cell is blocked (after obstacle inflation, if any)."""
+
+
+class InvalidParameter(AntpathError, ValueError):
+    """A planner or map parameter out of its range (negative ants, rho outside (0, 1), ...)."""
+
+
+class MapTooLarge(AntpathError, MemoryError):
+    """The map would need more memory than the machine has; refused up front."""
+
+
+class NoPath(AntpathError):
+    """No path joins start and goal under the chosen move rule."""
+
+    exit_code = EXIT_NO_PATH

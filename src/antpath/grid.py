@@ -1,0 +1,235 @@
+"""The grid map: blocked cells, resolution, origin; moves, neighbour table, inflation.
+
+Cells are addressed ``(row, col)``, zero-based; row 0 is the first line of a text file
+and the top row of an image. A cell's flat index is ``row * width + col``, the index the
+neighbour table, the exact planners and the colony kernel share.
+
+The eight moves are numbered clockwise from north, so the opposite of move ``d`` is
+``(d + 4) % 8``, odd moves are diagonal, and the turn between two moves is
+``45 * min(|d1 - d2|, 8 - |d1 - d2|)`` degrees.
+
+Examples
+--------
+>>> import numpy as np
+>>> from antpath.grid import GridMap
+>>> g = GridMap(np.array([[0, 0], [1, 0]], dtype=bool))
+>>> g.shape, g.is_free((0, 1)), g.is_free((1, 0))
+((2, 2), True, False)
+>>> table = g.neighbours()
+>>> int(table.cells[0, 2]), float(table.step_cost[0, 2])   # east of (0, 0) is cell 1
+(1, 1.0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+from scipy import ndimage
+
+from .errors import GoalOccupied, InvalidMap, InvalidParameter, OutsideMap, StartOccupied
+
+SQRT2 = math.sqrt(2.0)
+
+#: (d_row, d_col) of the 8 moves, clockwise from north: N NE E SE S SW W NW
+MOVES = np.array(
+    [(-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1)], dtype=np.int64
+)
+MOVE_NAMES = ("N", "NE", "E", "SE", "S", "SW", "W", "NW")
+#: cost of each move in cells: 1 straight, sqrt(2) diagonal
+MOVE_COST = np.array([1.0, SQRT2] * 4)
+#: the four straight moves (used for 4-connected planning)
+STRAIGHT_MOVES = (0, 2, 4, 6)
+
+Cell = tuple[int, int]
+
+
+class NeighbourTable(NamedTuple):
+    """Flat move table consumed by the exact planners and the colony kernel.
+
+    ``cells[i, d]`` is the flat index reached from cell ``i`` by move ``d``, or -1 where
+    the move is not allowed (off the map, into an obstacle, cutting a corner, a diagonal
+    under 4-connectivity, or out of a blocked cell). ``step_cost[i, d]`` is its length in
+    cells (``inf`` where there is no move).
+    """
+
+    cells: np.ndarray  # (n_cells, 8) int32
+    step_cost: np.ndarray  # (n_cells, 8) float64
+
+
+@dataclass(frozen=True, eq=False)
+class GridMap:
+    """An immutable occupancy grid.
+
+    Parameters
+    ----------
+    blocked : bool array (rows, cols)
+        True where a cell is (even partly) covered by an obstacle.
+    resolution : float
+        Metres per cell (default 1: lengths are then in cells, as in the paper).
+    origin : (x, y) in metres
+        World position of the lower-left corner of the map, as ROS map_server gives it.
+    name : str
+        Where the map came from (file name or bundled name), for reports.
+    """
+
+    blocked: np.ndarray
+    resolution: float = 1.0
+    origin: tuple[float, float] = (0.0, 0.0)
+    name: str = ""
+    _cache: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        blocked = np.asarray(self.blocked)
+        if blocked.ndim != 2:
+            raise InvalidMap(f"a grid map needs a 2-D array, got {blocked.ndim}-D")
+        if blocked.size == 0:
+            raise InvalidMap("the map has no cells")
+        if blocked.dtype != bool:
+            values = np.unique(blocked)
+            if not np.isin(values, (0, 1)).all():
+                raise InvalidMap("map cells must be 0 (free) or 1 (blocked)")
+        blocked = np.array(blocked, dtype=bool, copy=True)
+        blocked.setflags(write=False)
+        object.__setattr__(self, "blocked", blocked)
+        res = float(self.resolution)
+        if not math.isfinite(res) or res <= 0:
+            raise InvalidParameter(f"resolution must be a positive number of metres per cell, got {self.resolution}")
+        object.__setattr__(self, "resolution", res)
+        object.__setattr__(self, "origin", (float(self.origin[0]), float(self.origin[1])))
+
+    # -- shape and cells -------------------------------------------------------------
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.blocked.shape  # type: ignore[return-value]
+
+    @property
+    def height(self) -> int:
+        return self.blocked.shape[0]
+
+    @property
+    def width(self) -> int:
+        return self.blocked.shape[1]
+
+    @property
+    def n_cells(self) -> int:
+        return self.blocked.size
+
+    def index(self, cell: Cell) -> int:
+        """Flat index of ``(row, col)``."""
+        return int(cell[0]) * self.width + int(cell[1])
+
+    def cell(self, index: int) -> Cell:
+        """``(row, col)`` of a flat index."""
+        return divmod(int(index), self.width)
+
+    def contains(self, cell: Cell) -> bool:
+        return 0 <= cell[0] < self.height and 0 <= cell[1] < self.width
+
+    def is_free(self, cell: Cell) -> bool:
+        return self.contains(cell) and not self.blocked[cell[0], cell[1]]
+
+    def check_endpoints(self, start: Cell, goal: Cell) -> None:
+        """Raise the named error when start or goal is outside the map or blocked."""
+        for what, cell, occupied in (("start", start, StartOccupied), ("goal", goal, GoalOccupied)):
+            if not self.contains(cell):
+                raise OutsideMap(
+                    f"{what} {cell[0]},{cell[1]} is outside the {self.height}x{self.width} map "
+                    f"(rows 0-{self.height - 1}, cols 0-{self.width - 1})"
+                )
+            if self.blocked[cell[0], cell[1]]:
+                raise occupied(f"{what} {cell[0]},{cell[1]} is inside an obstacle; choose a free cell")
+
+    @property
+    def corners(self) -> tuple[Cell, Cell]:
+        """Top-left and bottom-right cells: the paper's start and goal."""
+        return (0, 0), (self.height - 1, self.width - 1)
+
+    # -- moves -----------------------------------------------------------------------
+    def neighbours(self, connectivity: int = 8, corner_cutting: bool = False) -> NeighbourTable:
+        """The flat neighbour table under a move rule (cached per rule).
+
+        A diagonal move is allowed only when both orthogonal cells it passes are free,
+        unless ``corner_cutting``; ``connectivity=4`` allows the straight moves only.
+        """
+        if connectivity not in (4, 8):
+            raise InvalidParameter(f"connectivity must be 4 or 8, got {connectivity}")
+        key = ("neighbours", connectivity, bool(corner_cutting))
+        if key not in self._cache:
+            self._cache[key] = _neighbour_table(self.blocked, connectivity, bool(corner_cutting))
+        return self._cache[key]
+
+    # -- obstacle expansion ----------------------------------------------------------
+    def inflate(self, radius_cells: float | None = None, *, radius_m: float | None = None) -> "GridMap":
+        """A new map with obstacles grown by the robot's radius.
+
+        A free cell becomes blocked when its centre lies within the radius of a blocked
+        cell's centre (Euclidean distance transform). Give the radius in cells or, with
+        the map's resolution, in metres. Radius 0 returns an equal map.
+
+        >>> import numpy as np
+        >>> g = GridMap(np.pad([[1]], 2).astype(bool))
+        >>> int(g.inflate(1).blocked.sum()), int(g.inflate(1.5).blocked.sum())
+        (5, 9)
+        """
+        if (radius_cells is None) == (radius_m is None):
+            raise InvalidParameter("give the robot radius either in cells or in metres (radius_m), not both")
+        radius = radius_cells if radius_cells is not None else radius_m / self.resolution  # type: ignore[operator]
+        if not math.isfinite(radius) or radius < 0:
+            raise InvalidParameter(f"robot radius must be a non-negative number, got {radius}")
+        if radius == 0 or not self.blocked.any():
+            return GridMap(self.blocked, self.resolution, self.origin, self.name)
+        # distance from each free cell's centre to the nearest blocked cell's centre
+        distance = ndimage.distance_transform_edt(~self.blocked)
+        grown = self.blocked | (distance <= radius + 1e-9)
+        return GridMap(grown, self.resolution, self.origin, self.name)
+
+    def clearance(self) -> np.ndarray:
+        """Distance in metres from each cell centre to the nearest blocked cell centre."""
+        key = ("clearance",)
+        if key not in self._cache:
+            if self.blocked.any():
+                d = ndimage.distance_transform_edt(~self.blocked) * self.resolution
+            else:
+                d = np.full(self.shape, np.inf)
+            d.setflags(write=False)
+            self._cache[key] = d
+        return self._cache[key]
+
+
+def _neighbour_table(blocked: np.ndarray, connectivity: int, corner_cutting: bool) -> NeighbourTable:
+    h, w = blocked.shape
+    free = ~blocked
+    padded = np.pad(free, 1, constant_values=False)
+
+    def shifted(dr: int, dc: int) -> np.ndarray:
+        # free[r + dr, c + dc] for every (r, c), False off the map
+        return padded[1 + dr : 1 + dr + h, 1 + dc : 1 + dc + w]
+
+    index = np.arange(h * w, dtype=np.int64).reshape(h, w)
+    cells = np.full((h * w, 8), -1, dtype=np.int32)
+    cost = np.full((h * w, 8), np.inf)
+    for d, (dr, dc) in enumerate(MOVES):
+        if connectivity == 4 and d not in STRAIGHT_MOVES:
+            continue
+        ok = free & shifted(dr, dc)
+        if dr != 0 and dc != 0 and not corner_cutting:
+            ok &= shifted(dr, 0) & shifted(0, dc)
+        target = index + (dr * w + dc)
+        flat_ok = ok.ravel()
+        cells[flat_ok, d] = target.ravel()[flat_ok]
+        cost[flat_ok, d] = MOVE_COST[d]
+    cells.setflags(write=False)
+    cost.setflags(write=False)
+    return NeighbourTable(cells, cost)
+
+
+def move_between(a: Cell, b: Cell) -> int:
+    """Move number from cell ``a`` to its 8-neighbour ``b``, or -1 if not neighbours."""
+    dr, dc = b[0] - a[0], b[1] - a[1]
+    for d, (mr, mc) in enumerate(MOVES):
+        if mr == dr and mc == dc:
+            return d
+    return -1

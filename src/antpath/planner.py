@@ -1,0 +1,121 @@
+"""`plan`: the one entry point that picks a planner by name and puts the truth beside it.
+
+Examples
+--------
+>>> import antpath
+>>> grid = antpath.load_map("demo20")
+>>> r = antpath.plan(grid, algorithm="astar")
+>>> r.found, round(r.length, 4) == round(r.optimal_length, 4)
+(True, True)
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+from . import exact
+from .errors import InvalidParameter, NoPath
+from .grid import GridMap
+from .result import PlanResult
+
+Cell = tuple[int, int]
+
+#: exact planners by name; colony presets are added from :mod:`antpath.aco.presets`
+EXACT_PLANNERS: dict[str, Callable[..., PlanResult]] = {
+    "dijkstra": exact.dijkstra,
+    "astar": exact.astar,
+}
+
+
+def colony_presets() -> dict[str, Any]:
+    """Colony presets by name (empty until the colony engine is installed)."""
+    try:
+        from .aco.presets import PRESETS
+    except ImportError:  # pragma: no cover - engine not built yet
+        return {}
+    return PRESETS
+
+
+def algorithm_names() -> list[str]:
+    return list(EXACT_PLANNERS) + list(colony_presets())
+
+
+def _cell(value: Any, what: str) -> Cell:
+    try:
+        r, c = value
+        if int(r) != r or int(c) != c:
+            raise ValueError
+        return int(r), int(c)
+    except (TypeError, ValueError):
+        raise InvalidParameter(f"{what} must be a (row, col) pair of integers, got {value!r}") from None
+
+
+def plan(
+    grid: GridMap,
+    start: Cell | None = None,
+    goal: Cell | None = None,
+    *,
+    algorithm: str = "astar",
+    seed: int | None = None,
+    connectivity: int = 8,
+    corner_cutting: bool = False,
+    robot_radius: float | None = None,
+    robot_radius_m: float | None = None,
+    raise_on_no_path: bool = False,
+    **parameters: Any,
+) -> PlanResult:
+    """Plan a path from ``start`` to ``goal`` (default: top-left to bottom-right corner).
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map (see :func:`antpath.load_map`).
+    algorithm : str
+        ``dijkstra``, ``astar`` or a colony preset (``aco``, ``tiaco``, ``acs``, ``mmas``, ...).
+    seed : int
+        Seed of the colony's random generator (ignored by exact planners). The same seed
+        gives the same result, bit for bit.
+    robot_radius, robot_radius_m : float
+        Inflate obstacles by this radius in cells or metres before planning.
+    raise_on_no_path : bool
+        Raise :class:`antpath.errors.NoPath` instead of returning ``found=False``.
+    **parameters
+        Colony parameters (``ants``, ``iterations``, ``alpha``, ``beta``, ``rho``, ...).
+
+    Returns
+    -------
+    PlanResult
+        With ``optimal_length``, the exact optimum under the same move rule, always filled.
+    """
+    if robot_radius is not None or robot_radius_m is not None:
+        grid = grid.inflate(robot_radius, radius_m=robot_radius_m)
+    default_start, default_goal = grid.corners
+    start = default_start if start is None else _cell(start, "start")
+    goal = default_goal if goal is None else _cell(goal, "goal")
+    grid.check_endpoints(start, goal)
+    rule = dict(connectivity=connectivity, corner_cutting=corner_cutting)
+    truth = exact.dijkstra(grid, start, goal, **rule)
+    name = algorithm.lower()
+    if name in EXACT_PLANNERS:
+        if parameters:
+            raise InvalidParameter(
+                f"{name} is exact and takes no colony parameters (got {', '.join(sorted(parameters))})"
+            )
+        result = truth if name == "dijkstra" else EXACT_PLANNERS[name](grid, start, goal, **rule)
+    else:
+        presets = colony_presets()
+        if name not in presets:
+            raise InvalidParameter(
+                f"unknown algorithm {algorithm!r}; choose one of {', '.join(algorithm_names())}"
+            )
+        from .aco.colony import run_colony
+
+        result = run_colony(grid, start, goal, presets[name], seed=seed, rule=rule, **parameters)
+    result.optimal_length = truth.length if truth.found else None
+    if not truth.found and raise_on_no_path:
+        raise NoPath(f"no path joins start {start} and goal {goal} on this map")
+    if result.found and not math.isfinite(result.length):  # pragma: no cover - guard
+        raise AssertionError("planner reported a path of infinite length")
+    return result
