@@ -1,0 +1,340 @@
+"""The ``antpath`` command: a thin layer over :func:`antpath.load_map` and :func:`antpath.plan`.
+
+Everything the command does is callable from Python; this module only parses
+arguments, prints results and turns typed errors into exit codes:
+
+====  ==========================================================================
+code  meaning
+====  ==========================================================================
+0     a path was found (by every requested planner)
+1     no path: none exists, or a colony planner found none (``found: false``)
+2     bad input: one line ``antpath: error: ...`` on stderr, no traceback
+130   interrupted (Ctrl-C)
+====  ==========================================================================
+
+Subcommands register themselves in :data:`SUBCOMMANDS`: a function that adds a
+sub-parser and sets its ``run`` default to a function ``run(args) -> exit code``.
+
+Examples
+--------
+>>> from antpath.cli import main
+>>> main(["plan", "demo20", "--algorithm", "dijkstra", "--json"])  # doctest: +SKIP
+0
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import secrets
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from types import ModuleType
+from typing import Any, NoReturn
+
+from . import __version__
+from .errors import EXIT_BAD_INPUT, EXIT_FOUND, EXIT_NO_PATH, AntpathError, InvalidParameter
+from .grid import GridMap
+from .io import load_map
+from .planner import algorithm_names, colony_presets, plan
+from .result import PlanResult
+
+PROG = "antpath"
+EXIT_INTERRUPTED = 130
+
+EXIT_CODES_HELP = """\
+exit codes:
+  0    a path was found (by every requested planner)
+  1    no path: none exists, or a colony planner found none (JSON has found: false)
+  2    bad input (missing or unreadable map, cell outside the map or inside an
+       obstacle, bad option value): one line 'antpath: error: ...' on stderr
+  130  interrupted"""
+
+
+class UsageError(Exception):
+    """A command-line syntax error, reported as one line like every other bad input."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser that raises instead of printing usage and exiting.
+
+    argparse's own format is the usage block plus ``PROG plan: error: ...``; antpath
+    reports every bad input as exactly one line, so the message is lifted out here.
+    """
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{message} (see '{self.prog} --help')")
+
+
+class _PlotError(AntpathError):
+    """The figure file could not be written (bad directory, permissions, full disk)."""
+
+
+def _colony_cli() -> ModuleType | None:
+    """The colony engine's option hook, or None while it is not installed.
+
+    Only the absence of the module itself is tolerated: an ImportError raised from
+    inside it is a bug and propagates.
+    """
+    try:
+        return importlib.import_module("antpath.aco.cli_options")
+    except ModuleNotFoundError as exc:
+        if exc.name in ("antpath.aco", "antpath.aco.cli_options"):
+            return None
+        raise
+
+
+# -- argument values -----------------------------------------------------------------
+def parse_cell(text: str | None, option: str) -> tuple[int, int] | None:
+    """``"R,C"`` -> ``(R, C)``; None stays None (the map's corner is used)."""
+    if text is None:
+        return None
+    parts = text.replace(" ", "").split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        return int(parts[0]), int(parts[1])
+    except ValueError:
+        raise InvalidParameter(f"{option} must be ROW,COL (two integers), got {text!r}") from None
+
+
+# -- the plan subcommand -------------------------------------------------------------
+PLAN_DESCRIPTION = """\
+Plan a path on a grid map and compare it with the exact optimum.
+
+MAP is a map file, read by its extension (.txt/.csv 0-1 grid, MovingAI .map,
+ROS .yaml + image, .png/.pgm/... image, .npy), or the name of a bundled map
+(demo20, demo30). Cells are ROW,COL, zero-based, row 0 at the top. Moves are
+8-connected without corner cutting unless told otherwise; lengths are in cells
+(1 straight, sqrt 2 diagonal)."""
+
+PLAN_EPILOG = f"""\
+{EXIT_CODES_HELP}
+
+examples:
+  antpath plan demo30 --algorithm all --plot demo30.png
+  antpath plan my_map.txt --start 0,0 --goal 19,19 --algorithm dijkstra --json
+  antpath plan office.yaml --robot-radius-m 0.25 --plot office.png"""
+
+
+def add_plan_parser(subparsers: Any) -> None:
+    names = algorithm_names()
+    p = subparsers.add_parser(
+        "plan",
+        help="plan a path on a map (exact or colony planner)",
+        description=PLAN_DESCRIPTION,
+        epilog=PLAN_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("map", metavar="MAP", help="map file or bundled map name (demo20, demo30)")
+    p.add_argument("--start", metavar="R,C", help="start cell (default: top-left corner 0,0)")
+    p.add_argument("--goal", metavar="R,C", help="goal cell (default: bottom-right corner)")
+    p.add_argument(
+        "--algorithm",
+        default="astar",
+        choices=names + ["all"],
+        metavar="NAME",
+        help=f"planner: {', '.join(names)}, or 'all' to run every one (default: astar)",
+    )
+    p.add_argument(
+        "--seed",
+        type=int,
+        help="seed of the colony planners' random generator (default: a fresh one, "
+        "printed so the run can be repeated); exact planners ignore it",
+    )
+    radius = p.add_mutually_exclusive_group()
+    radius.add_argument(
+        "--robot-radius", type=float, metavar="CELLS",
+        help="grow obstacles by the robot's radius in cells before planning",
+    )
+    radius.add_argument(
+        "--robot-radius-m", type=float, metavar="METRES",
+        help="grow obstacles by the robot's radius in metres (uses the map resolution)",
+    )
+    p.add_argument(
+        "--corner-cutting", action="store_true",
+        help="allow a diagonal move past a blocked orthogonal cell (default: forbidden)",
+    )
+    p.add_argument(
+        "--connectivity", type=int, choices=(4, 8), default=8,
+        help="8 (default) or 4 (straight moves only)",
+    )
+    p.add_argument(
+        "--threshold", type=float, metavar="T",
+        help="images: occupancy threshold in [0, 1] (default: the format's own)",
+    )
+    p.add_argument(
+        "--unknown-as-free", action="store_true",
+        help="ROS maps and images: treat unknown cells as free (default: blocked)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of the table")
+    p.add_argument("--plot", metavar="FILE.png", help="write a figure of the map and path(s) to FILE")
+    colony = _colony_cli()
+    if colony is not None:
+        colony.add_colony_arguments(p)
+    p.set_defaults(run=run_plan)
+
+
+def _colony_parameters(args: argparse.Namespace) -> dict[str, Any]:
+    colony = _colony_cli()
+    return dict(colony.colony_parameters(args)) if colony is not None else {}
+
+
+def _check_plot_target(path: str) -> None:
+    from .plotting import supported_formats
+
+    suffix = Path(path).suffix.lower().lstrip(".")
+    formats = supported_formats()
+    if suffix not in formats:
+        raise InvalidParameter(
+            f"--plot {path}: cannot tell the figure format from the extension; "
+            f"use one of {', '.join('.' + f for f in formats)}"
+        )
+
+
+def _format_number(x: float | None, digits: int = 4) -> str:
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
+def format_table(map_label: str, grid: GridMap, results: Sequence[PlanResult]) -> str:
+    """The human-readable table: one row per planner."""
+    header = ("map", "size", "algorithm", "found", "length", "optimal", "gap %", "turns", "seconds", "seed")
+    rows = [header]
+    for r in results:
+        gap = r.gap
+        rows.append((
+            map_label,
+            f"{grid.height}x{grid.width}",
+            r.algorithm,
+            "yes" if r.found else "no",
+            _format_number(r.length if r.found else None),
+            _format_number(r.optimal_length),
+            "-" if gap is None else f"{100 * gap:.2f}",
+            str(r.turns) if r.found else "-",
+            f"{r.seconds:.3f}",
+            "-" if r.seed is None else str(r.seed),
+        ))
+    widths = [max(len(row[i]) for row in rows) for i in range(len(header))]
+    # text columns left-aligned, numbers right-aligned
+    left = {0, 1, 2, 3}
+    lines = []
+    for row in rows:
+        cells = [v.ljust(w) if i in left else v.rjust(w) for i, (v, w) in enumerate(zip(row, widths))]
+        lines.append("  ".join(cells).rstrip())
+    return "\n".join(lines)
+
+
+def _no_path_sentence(result: PlanResult, start: tuple[int, int], goal: tuple[int, int]) -> str:
+    where = f"start {start[0]},{start[1]} and goal {goal[0]},{goal[1]}"
+    if result.optimal_length is None:
+        return f"{PROG}: no path joins {where} on this map under the chosen move rule"
+    return (
+        f"{PROG}: {result.algorithm} found no path between {where}, "
+        f"although one of length {result.optimal_length:.4f} exists"
+    )
+
+
+def run_plan(args: argparse.Namespace) -> int:
+    start = parse_cell(args.start, "--start")
+    goal = parse_cell(args.goal, "--goal")
+    if args.plot is not None:
+        _check_plot_target(args.plot)
+    original = load_map(args.map, threshold=args.threshold, unknown_as_free=args.unknown_as_free)
+    grid = original
+    if args.robot_radius is not None or args.robot_radius_m is not None:
+        # inflate once here rather than in every plan() call of --algorithm all
+        grid = original.inflate(args.robot_radius, radius_m=args.robot_radius_m)
+    default_start, default_goal = grid.corners
+    start = default_start if start is None else start
+    goal = default_goal if goal is None else goal
+
+    names = algorithm_names() if args.algorithm == "all" else [args.algorithm]
+    colony_names = set(colony_presets())
+    colony_params = _colony_parameters(args)
+    seed = args.seed
+    if seed is None and colony_names.intersection(names):
+        seed = secrets.randbelow(2**31)
+    rule = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting)
+    results = []
+    for name in names:
+        # exact planners take no colony parameters, so `all` gives them only to colonies
+        params = colony_params if name in colony_names else {}
+        results.append(plan(grid, start, goal, algorithm=name, seed=seed, **rule, **params))
+
+    if args.plot is not None:
+        from .plotting import save_path_figure
+
+        try:
+            save_path_figure(
+                grid, results, args.plot, start=start, goal=goal,
+                original=original if grid is not original else None,
+                suptitle=f"{args.map} ({grid.height}x{grid.width})",
+            )
+        except OSError as exc:
+            raise _PlotError(f"cannot write plot {args.plot}: {exc.strerror or exc}") from None
+
+    if args.json:
+        where = {"map": args.map, "start": list(start), "goal": list(goal)}
+        if args.algorithm == "all":
+            payload = {**where, "results": [r.to_dict() for r in results]}
+        else:
+            payload = {**results[0].to_dict(), **where}
+        # allow_nan=False: to_dict() already turned inf/nan into null, keep it strict JSON
+        print(json.dumps(payload, allow_nan=False))
+    else:
+        print(format_table(args.map, grid, results))
+
+    failed = [r for r in results if not r.found]
+    if not failed:
+        return EXIT_FOUND
+    if failed[0].optimal_length is None:  # no path exists: one sentence is enough
+        print(_no_path_sentence(failed[0], start, goal), file=sys.stderr)
+    else:
+        for r in failed:
+            print(_no_path_sentence(r, start, goal), file=sys.stderr)
+    return EXIT_NO_PATH
+
+
+#: subcommand name -> function adding its sub-parser (later: reproduce, bench)
+SUBCOMMANDS: dict[str, Callable[[Any], None]] = {
+    "plan": add_plan_parser,
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog=PROG,
+        description="Robot path planning on grid maps with ant colony optimization, "
+        "measured against exact planners.",
+        epilog=f"{EXIT_CODES_HELP}\n\nexample:\n  antpath plan demo30 --algorithm all --plot demo30.png",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    subparsers.required = True
+    for add in SUBCOMMANDS.values():
+        add(subparsers)
+    return parser
+
+
+def _fail(message: str, code: int = EXIT_BAD_INPUT) -> int:
+    # one line whatever the message holds
+    print(f"{PROG}: error: {' '.join(str(message).split())}", file=sys.stderr)
+    return code
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line ``argv`` (default: ``sys.argv[1:]``) and return the exit code."""
+    try:
+        try:
+            args = build_parser().parse_args(argv)
+        except UsageError as exc:
+            return _fail(str(exc))
+        return args.run(args)
+    except AntpathError as exc:
+        return _fail(str(exc), exc.exit_code)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
