@@ -43,6 +43,8 @@ class PlanResult:
     first_best_iteration: int | None = None
     compile_seconds: float = 0.0
     expanded: int | None = None
+    #: final pheromone (cells x 8) of a colony run, for heat maps; not serialised
+    pheromone: Any = field(default=None, repr=False)
 
     @property
     def length_m(self) -> float:

@@ -1,0 +1,282 @@
+"""The one colony loop every preset shares: construct -> evaporate -> deposit -> record.
+
+:func:`run_colony` validates once, allocates every buffer once, then per iteration
+refreshes the edge weights tau**alpha * eta**beta, lets the kernel walk all ants,
+asks the evaporation schedule for rho and the deposit rule for the pheromone update,
+and records the iteration's statistics.
+
+Examples
+--------
+>>> import antpath
+>>> from antpath.aco.colony import run_colony
+>>> from antpath.aco.presets import PRESETS
+>>> grid = antpath.load_map("demo20")
+>>> r = run_colony(grid, (0, 0), (19, 19), PRESETS["tiaco"], seed=1, iterations=5)
+>>> r.found, len(r.history["best_so_far"])
+(True, 5)
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from typing import Any
+
+import numpy as np
+
+from ..errors import InvalidParameter, MapTooLarge
+from ..exact import octile
+from ..grid import GridMap
+from ..metrics import count_turns, path_length
+from ..result import PlanResult
+from . import kernel
+from .config import ColonyConfig
+from .heuristic import edge_heuristic
+from .rules import (
+    ACSDeposit,
+    AdaptiveEvaporation,
+    AllAntsDeposit,
+    BestWalk,
+    FixedEvaporation,
+    HighQualityDeposit,
+    MaxMinDeposit,
+    Walks,
+)
+
+Cell = tuple[int, int]
+
+#: bytes per cell of the run's edge arrays: tau, weight, eta**beta (float64 x 8) and the
+#: neighbour table (int32 x 8) and step costs (float64 x 8), plus the visited stamps
+BYTES_PER_CELL = 8 * (8 + 8 + 8 + 4 + 8) + 8
+#: bytes per walk slot: cell (int32) and move (int8), for every ant
+BYTES_PER_WALK_SLOT = 5
+
+_compiled = False
+
+
+def ensure_compiled() -> float:
+    """Load (or compile) the kernels once per process; return the seconds it took."""
+    global _compiled
+    if _compiled:
+        return 0.0
+    t0 = time.perf_counter()
+    moves = np.array([[-1, -1, 1, -1, -1, -1, -1, -1], [-1] * 6 + [0, -1]], dtype=np.int32)
+    tau = np.ones((2, 8))
+    eta_beta = np.ones((2, 8))
+    weight = np.empty((2, 8))
+    kernel.refresh_weights(tau, eta_beta, 1.0, weight)
+    kernel.refresh_weights(tau, eta_beta, 2.0, weight)
+    cells = np.zeros((1, 3), dtype=np.int32)
+    mv = np.zeros((1, 3), dtype=np.int8)
+    n = np.zeros(1, dtype=np.int64)
+    ns, nd, st = np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1, np.int8)
+    rng = np.array([1], dtype=np.uint64)
+    visited = np.zeros(2, dtype=np.int64)
+    # the neighbour table is always read-only, which numba compiles as its own type
+    kernel.construct_walks(_readonly(moves), weight, 0, 1, 1, 2, 0.5, 0.1, 1.0, tau, eta_beta, 1.0,
+                           rng, visited, 0, cells, mv, n, ns, nd, st)
+    kernel.evaporate(tau, 0.5)
+    kernel.deposit(tau, cells, mv, n, np.zeros(1, np.int64), np.ones(1))
+    kernel.deposit_one(tau, cells[0], mv[0], 2, 1.0)
+    kernel.evaporate_walk(tau, cells[0], mv[0], 2, 0.5)
+    kernel.clamp(tau, 0.1, 10.0)
+    _compiled = True
+    return time.perf_counter() - t0
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    b = a.view()
+    b.setflags(write=False)
+    return b
+
+
+def seed_state(seed: int) -> np.ndarray:
+    """The kernel's one-word generator state for a seed (never zero)."""
+    word = np.random.SeedSequence(seed).generate_state(1, dtype=np.uint64)
+    if word[0] == 0:  # xorshift's one fixed point
+        word[0] = np.uint64(0x9E3779B97F4A7C15)
+    return word
+
+
+def check_memory(n_cells: int, ants: int, max_steps: int) -> int:
+    """Refuse up front a run that cannot fit in physical memory; return its bytes."""
+    need = n_cells * BYTES_PER_CELL + ants * (max_steps + 1) * BYTES_PER_WALK_SLOT
+    try:
+        available = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
+        return need
+    if need > 0.8 * available:
+        raise MapTooLarge(
+            f"this run needs about {need / 2**30:.1f} GiB ({n_cells} cells x {BYTES_PER_CELL} bytes "
+            f"+ {ants} ants x {max_steps + 1} walk slots x {BYTES_PER_WALK_SLOT} bytes) but the machine "
+            f"has {available / 2**30:.1f} GiB; use a smaller map, fewer ants or a max_steps bound"
+        )
+    return need
+
+
+def _rules(config: ColonyConfig, weaken_after: int):
+    if config.evaporation == "adaptive":
+        schedule = AdaptiveEvaporation(
+            config.rho, config.n_ta, config.n_tb, config.iterations,
+            config.stagnation_a, config.stagnation_b, config.stage2,
+        )
+    else:
+        schedule = FixedEvaporation(config.rho)
+    if config.deposit == "ranked":
+        rule = HighQualityDeposit(config.q, config.lam, config.weakening, weaken_after, config.tau_floor)
+    elif config.deposit == "acs":
+        rule = ACSDeposit(config.q, config.tau_floor)
+    elif config.deposit == "mmas":
+        rule = MaxMinDeposit(config.q, config.rho, config.p_best, config.tau_floor)
+    else:
+        rule = AllAntsDeposit(config.q, config.tau_floor)
+    return schedule, rule
+
+
+def initial_pheromone(config: ColonyConfig, n_free: int, start: Cell, goal: Cell) -> float:
+    """Table 1's tau_0, or for ``initial_pheromone=0`` the classic automatic value.
+
+    ACS: tau_0 = Q / (n_free * L_est) (Dorigo and Gambardella's 1 / (n L_nn));
+    MMAS: tau_max estimate Q / (rho * L_est). L_est is the octile distance start-goal,
+    a bound that needs no search.
+    """
+    if config.initial_pheromone > 0:
+        return config.initial_pheromone
+    estimate = max(octile(start, goal), 1.0)
+    if config.deposit == "mmas":
+        return config.q / (config.rho * estimate)
+    return config.q / (max(n_free, 1) * estimate)
+
+
+def run_colony(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    preset: ColonyConfig,
+    *,
+    seed: int | None = None,
+    rule: dict[str, Any] | None = None,
+    **overrides: Any,
+) -> PlanResult:
+    """Run one colony from ``start`` to ``goal``; ``overrides`` change preset fields.
+
+    ``rule`` holds the move rule (``connectivity``, ``corner_cutting``).
+    """
+    config = preset.with_overrides(**overrides) if overrides else preset
+    if seed is None:
+        seed = int(np.random.SeedSequence().entropy % (2**63))
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InvalidParameter(f"seed must be a non-negative whole number, got {seed!r}")
+    seed = int(seed)
+    rule = rule or {}
+    compile_seconds = ensure_compiled()
+
+    t0 = time.perf_counter()
+    table = grid.neighbours(rule.get("connectivity", 8), rule.get("corner_cutting", False))
+    moves = table.cells
+    n_cells = grid.n_cells
+    n_free = int((~grid.blocked).sum())
+    max_steps = config.max_steps or n_free
+    check_memory(n_cells, config.ants, max_steps)
+    s, g = grid.index(start), grid.index(goal)
+
+    eta = edge_heuristic(
+        moves, grid.width, g,
+        distance=config.distance, directional=config.directional,
+        direction_reading=config.direction_reading,
+    )
+    eta_beta = eta**config.beta
+    tau0 = initial_pheromone(config, n_free, start, goal)
+    tau = np.full((n_cells, 8), tau0)
+    weight = np.empty((n_cells, 8))
+    local_tau0 = tau0 if config.local_xi > 0 else 0.0
+
+    ants, iterations = config.ants, config.iterations
+    path_cells = np.zeros((ants, max_steps + 1), dtype=np.int32)
+    path_moves = np.zeros((ants, max_steps + 1), dtype=np.int8)
+    path_len = np.zeros(ants, dtype=np.int64)
+    n_straight = np.zeros(ants, dtype=np.int64)
+    n_diagonal = np.zeros(ants, dtype=np.int64)
+    status = np.zeros(ants, dtype=np.int8)
+    visited = np.zeros(n_cells, dtype=np.int64)
+    rng_state = seed_state(seed)
+    stamp = 0
+
+    weaken_after = config.weaken_after or config.n_tb
+    schedule, deposit_rule = _rules(config, weaken_after)
+    history = {name: np.full(iterations, np.nan) for name in ("best", "best_so_far", "mean", "rho")}
+    arrived_count = np.zeros(iterations, dtype=np.int64)
+    deadlocked_count = np.zeros(iterations, dtype=np.int64)
+
+    best: BestWalk | None = None
+    best_length = math.inf
+    first_best = None
+    stagnant = 0
+    lengths = np.empty(ants)
+    for n in range(1, iterations + 1):
+        kernel.refresh_weights(tau, eta_beta, config.alpha, weight)
+        stamp = kernel.construct_walks(
+            moves, weight, s, g, ants, max_steps, config.q0,
+            config.local_xi, local_tau0, tau, eta_beta, config.alpha,
+            rng_state, visited, stamp,
+            path_cells, path_moves, path_len, n_straight, n_diagonal, status,
+        )
+        arrived = np.flatnonzero(status == kernel.ARRIVED)
+        # the same sum as metrics.path_length, so reported lengths match the path bit for bit
+        np.add(n_straight, n_diagonal * kernel.SQRT2, out=lengths)
+        lengths[status != kernel.ARRIVED] = np.inf
+        iteration_best = math.inf
+        if len(arrived):
+            k = int(arrived[np.argmin(lengths[arrived])])
+            iteration_best = float(lengths[k])
+            if iteration_best < best_length:
+                m = int(path_len[k])
+                best = BestWalk(path_cells[k, :m].copy(), path_moves[k, :m].copy(), m, iteration_best)
+                best_length = iteration_best
+                first_best = n
+                stagnant = 0
+            else:
+                stagnant += 1
+        else:
+            stagnant += 1
+        worse = len(arrived) > 0 and iteration_best > best_length
+        rho = schedule.rho(n, stagnant, worse)
+        walks = Walks(path_cells, path_moves, path_len, lengths, arrived)
+        deposit_rule.update(tau, walks, best, rho, n, worse)
+
+        i = n - 1
+        history["best"][i] = iteration_best
+        history["best_so_far"][i] = best_length
+        history["mean"][i] = lengths[arrived].mean() if len(arrived) else math.nan
+        history["rho"][i] = rho
+        arrived_count[i] = len(arrived)
+        deadlocked_count[i] = int((status == kernel.DEADLOCKED).sum())
+    seconds = time.perf_counter() - t0
+
+    if best is None:
+        path: list[Cell] = []
+        length, turns = math.inf, 0
+    else:
+        path = [grid.cell(int(c)) for c in best.cells]
+        length = path_length(path)
+        turns = count_turns(path)
+    result_history = {name: values.tolist() for name, values in history.items()}
+    result_history["arrived"] = arrived_count.tolist()
+    result_history["deadlocked"] = deadlocked_count.tolist()
+    result = PlanResult(
+        algorithm=config.label,
+        found=best is not None,
+        path=path,
+        length=length,
+        turns=turns,
+        seconds=seconds,
+        seed=seed,
+        resolution=grid.resolution,
+        parameters=config.to_dict(),
+        history=result_history,
+        first_best_iteration=first_best,
+        compile_seconds=compile_seconds,
+    )
+    result.pheromone = tau
+    return result

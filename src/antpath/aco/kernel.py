@@ -1,0 +1,205 @@
+"""The compiled colony kernel: ant walks and pheromone updates over flat arrays.
+
+Every function here takes a few flat arrays (the neighbour table ``moves``, the
+pheromone ``tau`` and the heuristic ``eta_beta`` on directed edges, shape (cells, 8)),
+works in place on buffers the caller allocated once per run, and never validates,
+prints or allocates. Validation happens once, in :mod:`antpath.aco.colony`.
+:mod:`antpath.aco.reference` holds the same steps in plain Python; the tests hold the
+two equal.
+
+Randomness comes from a xorshift64* generator whose one-word state the caller owns
+(``rng_state``), so a seed fixes every walk bit for bit, and the reference can replay
+the same stream.
+
+Examples
+--------
+>>> import numpy as np
+>>> from antpath.aco.kernel import next_uniform
+>>> state = np.array([42], dtype=np.uint64)
+>>> 0.0 <= next_uniform(state) < 1.0
+True
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+SQRT2 = math.sqrt(2.0)
+
+#: walk status codes
+DEADLOCKED = 0
+ARRIVED = 1
+TOO_LONG = 2
+
+_M12 = np.uint64(12)
+_M25 = np.uint64(25)
+_M27 = np.uint64(27)
+_M11 = np.uint64(11)
+_MULT = np.uint64(0x2545F4914F6CDD1D)
+_INV53 = 1.0 / 9007199254740992.0  # 2**-53
+
+
+@njit(cache=True, inline="always")
+def next_uniform(rng_state):
+    """Advance xorshift64* and return a float in [0, 1) with 53 random bits."""
+    x = rng_state[0]
+    x ^= x >> _M12
+    x ^= x << _M25
+    x ^= x >> _M27
+    rng_state[0] = x
+    return float((x * _MULT) >> _M11) * _INV53
+
+
+@njit(cache=True)
+def refresh_weights(tau, eta_beta, alpha, weight):
+    """weight = tau**alpha * eta**beta on every directed edge (once per iteration)."""
+    n, k = tau.shape
+    if alpha == 1.0:
+        for i in range(n):
+            for d in range(k):
+                weight[i, d] = tau[i, d] * eta_beta[i, d]
+    else:
+        for i in range(n):
+            for d in range(k):
+                weight[i, d] = tau[i, d] ** alpha * eta_beta[i, d]
+
+
+@njit(cache=True)
+def construct_walks(
+    moves, weight, start, goal, n_ants, max_steps, q0,
+    local_xi, local_tau0, tau, eta_beta, alpha,
+    rng_state, visited, stamp,
+    path_cells, path_moves, path_len, n_straight, n_diagonal, status,
+):
+    """Walk ``n_ants`` ants from start, each avoiding the cells it has visited (taboo list).
+
+    Transition: with probability ``q0`` the move of largest weight (ACS's
+    pseudo-random-proportional rule), else a move drawn with probability proportional
+    to its weight (formula 1). With ``local_xi > 0`` each traversed edge gets ACS's
+    local update ``tau <- (1 - xi) tau + xi tau0`` and its weight is refreshed at once.
+
+    ``visited`` holds, per cell, the stamp of the last ant that entered it, so it never
+    needs clearing. Returns the next free stamp. Ant ``k``'s walk is
+    ``path_cells[k, :path_len[k]]`` (cells) and ``path_moves[k, :path_len[k] - 1]``.
+    """
+    for k in range(n_ants):
+        stamp += 1
+        cell = start
+        visited[cell] = stamp
+        path_cells[k, 0] = cell
+        length = 1
+        straight = 0
+        diagonal = 0
+        state = DEADLOCKED
+        while True:
+            if cell == goal:
+                state = ARRIVED
+                break
+            if length > max_steps:
+                state = TOO_LONG
+                break
+            total = 0.0
+            n_allowed = 0
+            best_w = -1.0
+            best_d = -1
+            for d in range(8):
+                j = moves[cell, d]
+                if j >= 0 and visited[j] != stamp:
+                    w = weight[cell, d]
+                    total += w
+                    n_allowed += 1
+                    if w > best_w:
+                        best_w = w
+                        best_d = d
+            if n_allowed == 0:
+                break  # deadlocked: no unvisited free neighbour
+            chosen = -1
+            if q0 > 0.0 and next_uniform(rng_state) < q0:
+                chosen = best_d
+            elif total > 0.0:
+                r = next_uniform(rng_state) * total
+                acc = 0.0
+                for d in range(8):
+                    j = moves[cell, d]
+                    if j >= 0 and visited[j] != stamp:
+                        acc += weight[cell, d]
+                        chosen = d
+                        if r < acc:
+                            break
+            else:
+                # every weight underflowed to 0: choose uniformly among the allowed moves
+                pick = int(next_uniform(rng_state) * n_allowed)
+                for d in range(8):
+                    j = moves[cell, d]
+                    if j >= 0 and visited[j] != stamp:
+                        chosen = d
+                        if pick == 0:
+                            break
+                        pick -= 1
+            if local_xi > 0.0:
+                t = (1.0 - local_xi) * tau[cell, chosen] + local_xi * local_tau0
+                tau[cell, chosen] = t
+                weight[cell, chosen] = t ** alpha * eta_beta[cell, chosen]
+            path_moves[k, length - 1] = chosen
+            if chosen & 1:
+                diagonal += 1
+            else:
+                straight += 1
+            cell = moves[cell, chosen]
+            visited[cell] = stamp
+            path_cells[k, length] = cell
+            length += 1
+        path_len[k] = length
+        n_straight[k] = straight
+        n_diagonal[k] = diagonal
+        status[k] = state
+    return stamp
+
+
+@njit(cache=True)
+def evaporate(tau, keep):
+    """tau <- keep * tau on every edge (keep = 1 - rho)."""
+    n, k = tau.shape
+    for i in range(n):
+        for d in range(k):
+            tau[i, d] *= keep
+
+
+@njit(cache=True)
+def deposit(tau, path_cells, path_moves, path_len, ants, amounts):
+    """Add ``amounts[m]`` on every edge of ant ``ants[m]``'s walk."""
+    for m in range(ants.shape[0]):
+        k = ants[m]
+        a = amounts[m]
+        for s in range(path_len[k] - 1):
+            tau[path_cells[k, s], path_moves[k, s]] += a
+
+
+@njit(cache=True)
+def deposit_one(tau, cells, moves, n, amount):
+    """Add ``amount`` on every edge of one walk given as ``cells[:n]``, ``moves[:n - 1]``."""
+    for s in range(n - 1):
+        tau[cells[s], moves[s]] += amount
+
+
+@njit(cache=True)
+def evaporate_walk(tau, cells, moves, n, keep):
+    """tau <- keep * tau on the edges of one walk (ACS's global update evaporates only there)."""
+    for s in range(n - 1):
+        tau[cells[s], moves[s]] *= keep
+
+
+@njit(cache=True)
+def clamp(tau, floor, ceiling):
+    """Keep pheromone in [floor, ceiling] so no probability goes negative or explodes."""
+    n, k = tau.shape
+    for i in range(n):
+        for d in range(k):
+            t = tau[i, d]
+            if t < floor:
+                tau[i, d] = floor
+            elif t > ceiling:
+                tau[i, d] = ceiling
