@@ -1,0 +1,78 @@
+"""Image maps (.png, .pgm, .ppm, .bmp, .jpg) read with pillow: dark cells are obstacles.
+
+The image is converted to 8-bit grayscale (pillow's ``convert("L")``; colour becomes
+luminance, alpha is dropped). A pixel is blocked when its value is below
+``threshold * 255``; the default 0.5 blocks values 0-127. Row 0 is the top of the image.
+Maps are written as black (0) obstacles on white (255).
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from ..errors import AntpathError, InvalidMap, InvalidParameter, UnknownFormat
+from ..grid import GridMap
+from ._files import read_bytes, write_bytes
+
+#: extensions read as images
+IMAGE_READ = (".png", ".pgm", ".ppm", ".pbm", ".bmp", ".jpg", ".jpeg")
+#: extensions written as images (JPEG is lossy, so maps are not saved as JPEG)
+IMAGE_WRITE = {".png": "PNG", ".pgm": "PPM", ".bmp": "BMP"}
+DEFAULT_THRESHOLD = 0.5
+
+
+def read_gray(path: Path) -> np.ndarray:
+    """The image's pixels as a (rows, cols) uint8 array, or an :class:`InvalidMap`."""
+    data = read_bytes(path)
+    try:
+        with Image.open(io.BytesIO(data)) as image:
+            gray = image.convert("L")
+            pixels = np.asarray(gray, dtype=np.uint8)
+    except AntpathError:
+        raise
+    except Exception as exc:  # pillow raises UnidentifiedImageError, OSError, SyntaxError, ...
+        reason = str(exc).replace("\n", " ") or type(exc).__name__
+        raise InvalidMap(f"cannot read image {path}: {reason}; give a PNG, PGM or BMP file") from None
+    if pixels.ndim != 2 or pixels.size == 0:
+        raise InvalidMap(f"image {path} has no pixels; give a non-empty image")
+    return pixels
+
+
+def check_threshold(threshold: float) -> float:
+    try:
+        value = float(threshold)
+    except (TypeError, ValueError):
+        raise InvalidParameter(f"threshold must be a number between 0 and 1, got {threshold!r}") from None
+    if not math.isfinite(value) or not 0.0 <= value <= 1.0:
+        raise InvalidParameter(
+            f"threshold must be a fraction of white between 0 and 1 (0.5 blocks pixels darker than 128), got {threshold!r}"
+        )
+    return value
+
+
+def load_image(path: Path, threshold: float | None = None) -> GridMap:
+    level = DEFAULT_THRESHOLD if threshold is None else check_threshold(threshold)
+    pixels = read_gray(path)
+    return GridMap(pixels < level * 255.0, name=path.name)
+
+
+def encode_image(pixels: np.ndarray, suffix: str) -> bytes:
+    """PNG / PGM / BMP bytes of a uint8 grayscale array."""
+    fmt = IMAGE_WRITE.get(suffix.lower())
+    if fmt is None:
+        raise UnknownFormat(
+            f"cannot write {suffix} images; save maps as {', '.join(IMAGE_WRITE)} (JPEG would blur the cells)"
+        )
+    buffer = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(pixels, dtype=np.uint8)).save(buffer, format=fmt)
+    return buffer.getvalue()
+
+
+def save_image(grid: GridMap, path: Path) -> None:
+    pixels = np.where(grid.blocked, 0, 255).astype(np.uint8)
+    write_bytes(path, encode_image(pixels, path.suffix))

@@ -1,0 +1,157 @@
+"""ROS map_server maps: a YAML file naming an image, its resolution and origin.
+
+Keys (as ROS ``map_server`` / Nav2 read them):
+
+``image``
+    the image, relative to the YAML file's folder (or absolute). Required.
+``resolution``
+    metres per cell. Required.
+``origin``
+    ``[x, y, yaw]`` of the lower-left pixel in metres; yaw is ignored (default ``[0, 0, 0]``).
+``negate``
+    0 or 1: when 1, white means occupied (default 0).
+``occupied_thresh``, ``free_thresh``
+    occupancy probabilities, ``0 <= free_thresh < occupied_thresh <= 1``
+    (defaults 0.65 and 0.196, those of ``map_saver``).
+``mode``
+    ``trinary`` (default), ``scale`` or ``raw``.
+
+Each pixel value ``v`` (0-255, grayscale) gives an occupancy ``p = (255 - v) / 255``, or
+``v / 255`` when negated. ``p > occupied_thresh`` is occupied, ``p < free_thresh`` free,
+anything between is unknown. In ``scale`` mode ROS keeps the middle band as a graded
+cost; antpath's grid is binary, so that band follows the unknown rule too. In ``raw``
+mode the value *is* the occupancy in percent: ``p = v / 100`` for ``v <= 100`` with the
+same thresholds, and values above 100 (255 is ROS's -1) are unknown; ``negate`` does
+not apply. Unknown cells are blocked unless ``unknown_as_free=True``.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..errors import InvalidMap
+from ..grid import GridMap
+from ._files import read_text, write_bytes, write_text
+from .image import encode_image, read_gray
+
+MODES = ("trinary", "scale", "raw")
+DEFAULT_OCCUPIED_THRESH = 0.65
+DEFAULT_FREE_THRESH = 0.196
+#: pixel values ``map_saver`` writes for free and occupied cells
+FREE_PIXEL, OCCUPIED_PIXEL = 254, 0
+
+
+def _number(info: dict, key: str, path: Path, default: float | None = None) -> float:
+    if key not in info:
+        if default is None:
+            raise InvalidMap(f"{path} has no '{key}' key; a ROS map YAML needs 'image' and 'resolution'")
+        return default
+    value = info[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise InvalidMap(f"{path}: '{key}' must be a number, got {value!r}")
+    return float(value)
+
+
+def read_ros_yaml(path: Path) -> dict:
+    """The YAML's settings, checked and with defaults filled in (image as an absolute Path)."""
+    text = read_text(path, "a ROS map YAML file")
+    try:
+        info = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" line {mark.line + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or "malformed YAML"
+        raise InvalidMap(f"{path}{where}: {problem}; fix the YAML (keys image, resolution, origin, ...)") from None
+    if info is None:
+        raise InvalidMap(f"{path} is empty; a ROS map YAML needs at least 'image' and 'resolution'")
+    if not isinstance(info, dict):
+        raise InvalidMap(f"{path} is not a mapping of keys; a ROS map YAML needs 'image: ...' and 'resolution: ...'")
+    if "image" not in info:
+        raise InvalidMap(f"{path} has no 'image' key; add 'image: <file>' naming the map image")
+    image = info["image"]
+    if not isinstance(image, str) or not image.strip():
+        raise InvalidMap(f"{path}: 'image' must be a file name, got {image!r}")
+    resolution = _number(info, "resolution", path)
+    if resolution <= 0:
+        raise InvalidMap(f"{path}: 'resolution' must be positive metres per cell, got {resolution}")
+    origin = info.get("origin", [0.0, 0.0, 0.0])
+    if (
+        not isinstance(origin, (list, tuple))
+        or len(origin) not in (2, 3)
+        or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in origin)
+    ):
+        raise InvalidMap(f"{path}: 'origin' must be [x, y, yaw] in metres, got {origin!r}")
+    negate = info.get("negate", 0)
+    if negate not in (0, 1):  # True/False compare equal to 1/0
+        raise InvalidMap(f"{path}: 'negate' must be 0 or 1, got {negate!r}")
+    occupied = _number(info, "occupied_thresh", path, DEFAULT_OCCUPIED_THRESH)
+    free = _number(info, "free_thresh", path, DEFAULT_FREE_THRESH)
+    if not 0.0 <= free < occupied <= 1.0:
+        raise InvalidMap(
+            f"{path}: thresholds out of range (free_thresh {free}, occupied_thresh {occupied}); "
+            "they must satisfy 0 <= free_thresh < occupied_thresh <= 1"
+        )
+    mode = info.get("mode", "trinary")
+    if mode not in MODES:
+        raise InvalidMap(f"{path}: unknown mode {mode!r}; use one of {', '.join(MODES)}")
+    image_path = Path(image)
+    if not image_path.is_absolute():
+        # relative to the YAML, never to the current directory
+        image_path = path.resolve().parent / image_path
+    if not image_path.is_file():
+        raise InvalidMap(
+            f"{path}: image {image!r} not found (looked for {image_path}); "
+            "'image' is relative to the YAML file's folder"
+        )
+    return dict(
+        image=image_path, resolution=resolution, origin=(float(origin[0]), float(origin[1])),
+        negate=bool(negate), occupied_thresh=occupied, free_thresh=free, mode=mode,
+    )
+
+
+def classify(pixels: np.ndarray, *, negate: bool, occupied_thresh: float, free_thresh: float,
+             mode: str) -> tuple[np.ndarray, np.ndarray]:
+    """(occupied, unknown) masks of a grayscale image under ROS semantics."""
+    values = pixels.astype(np.float64)
+    if mode == "raw":
+        known = values <= 100
+        p = np.where(known, values / 100.0, 0.0)
+        occupied = known & (p > occupied_thresh)
+        unknown = ~known | (known & (p >= free_thresh) & (p <= occupied_thresh))
+        return occupied, unknown
+    p = values / 255.0 if negate else (255.0 - values) / 255.0
+    occupied = p > occupied_thresh
+    free = p < free_thresh
+    return occupied, ~occupied & ~free
+
+
+def load_ros(path: Path, unknown_as_free: bool = False) -> GridMap:
+    info = read_ros_yaml(path)
+    pixels = read_gray(info["image"])
+    occupied, unknown = classify(
+        pixels, negate=info["negate"], occupied_thresh=info["occupied_thresh"],
+        free_thresh=info["free_thresh"], mode=info["mode"],
+    )
+    blocked = occupied if unknown_as_free else occupied | unknown
+    return GridMap(blocked, resolution=info["resolution"], origin=info["origin"], name=path.name)
+
+
+def save_ros(grid: GridMap, path: Path) -> None:
+    """Write ``<stem>.yaml`` and the ``<stem>.pgm`` it names, beside each other."""
+    image_path = path.with_suffix(".pgm")
+    pixels = np.where(grid.blocked, OCCUPIED_PIXEL, FREE_PIXEL).astype(np.uint8)
+    write_bytes(image_path, encode_image(pixels, ".pgm"))
+    info = {
+        "image": image_path.name,
+        "mode": "trinary",
+        "resolution": float(grid.resolution),
+        "origin": [float(grid.origin[0]), float(grid.origin[1]), 0.0],
+        "negate": 0,
+        "occupied_thresh": DEFAULT_OCCUPIED_THRESH,
+        "free_thresh": DEFAULT_FREE_THRESH,
+    }
+    write_text(path, yaml.safe_dump(info, sort_keys=False))
