@@ -259,8 +259,9 @@ def run_plan(args: argparse.Namespace) -> int:
     rule = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting)
     results = []
     for name in names:
-        # exact planners take no colony parameters, so `all` gives them only to colonies
-        params = colony_params if name in colony_names else {}
+        # exact planners refuse colony parameters (a mistake when asked for by name);
+        # `all` gives them to the colonies only
+        params = colony_params if name in colony_names or args.algorithm != "all" else {}
         results.append(plan(grid, start, goal, algorithm=name, seed=seed, **rule, **params))
 
     if args.plot is not None:
