@@ -1,0 +1,181 @@
+"""The compiled kernel equals its pure-Python twin, step for step and update for update."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from antpath.aco import kernel, reference
+from antpath.aco.colony import seed_state
+from antpath.aco.rules import (
+    ACSDeposit,
+    AllAntsDeposit,
+    BestWalk,
+    HighQualityDeposit,
+    Walks,
+)
+from antpath.aco.heuristic import edge_heuristic
+from antpath.grid import GridMap
+
+
+def random_grid(seed: int, size: int = 8, density: float = 0.25) -> GridMap:
+    rng = np.random.default_rng(seed)
+    blocked = rng.random((size, size)) < density
+    blocked[0, 0] = blocked[-1, -1] = False
+    return GridMap(blocked)
+
+
+def walk_buffers(ants: int, max_steps: int, n_cells: int):
+    return dict(
+        path_cells=np.zeros((ants, max_steps + 1), np.int32),
+        path_moves=np.zeros((ants, max_steps + 1), np.int8),
+        path_len=np.zeros(ants, np.int64),
+        n_straight=np.zeros(ants, np.int64),
+        n_diagonal=np.zeros(ants, np.int64),
+        status=np.zeros(ants, np.int8),
+        visited=np.zeros(n_cells, np.int64),
+    )
+
+
+def test_generator_matches_reference_stream():
+    state = seed_state(7)
+    twin = reference.XorShift64Star(int(state[0]))
+    for _ in range(1000):
+        assert kernel.next_uniform(state) == twin.uniform()
+    assert int(state[0]) == twin.state
+
+
+STATUS = {kernel.ARRIVED: "arrived", kernel.DEADLOCKED: "deadlocked", kernel.TOO_LONG: "too_long"}
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    map_seed=st.integers(0, 10_000),
+    rng_seed=st.integers(0, 2**32),
+    q0=st.sampled_from([0.0, 0.5, 0.9]),
+    local_xi=st.sampled_from([0.0, 0.1]),
+    alpha=st.sampled_from([1.0, 2.0]),
+    max_steps=st.sampled_from([5, 64]),
+)
+def test_kernel_walks_equal_reference_walks(map_seed, rng_seed, q0, local_xi, alpha, max_steps):
+    grid = random_grid(map_seed)
+    moves = grid.neighbours().cells
+    rng = np.random.default_rng(map_seed)
+    tau = rng.uniform(0.1, 3.0, (grid.n_cells, 8))
+    eta_beta = rng.uniform(0.0, 2.0, (grid.n_cells, 8))
+    weight = np.empty_like(tau)
+    kernel.refresh_weights(tau, eta_beta, alpha, weight)
+    ref_tau, ref_weight = tau.tolist(), weight.tolist()
+    ants = 6
+    buffers = walk_buffers(ants, max_steps, grid.n_cells)
+    state = seed_state(rng_seed)
+    twin = reference.XorShift64Star(int(state[0]))
+    kernel.construct_walks(
+        moves, weight, 0, grid.n_cells - 1, ants, max_steps, q0, local_xi, 1.5, tau, eta_beta, alpha,
+        state, buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"], buffers["path_len"],
+        buffers["n_straight"], buffers["n_diagonal"], buffers["status"],
+    )
+    for k in range(ants):
+        cells, taken, status = reference.ant_walk(
+            moves.tolist(), ref_weight, 0, grid.n_cells - 1, max_steps, twin,
+            q0=q0, local_xi=local_xi, local_tau0=1.5, tau=ref_tau, eta_beta=eta_beta.tolist(), alpha=alpha,
+        )
+        n = int(buffers["path_len"][k])
+        assert buffers["path_cells"][k, :n].tolist() == cells
+        assert buffers["path_moves"][k, : n - 1].tolist() == taken
+        assert STATUS[int(buffers["status"][k])] == status
+        assert buffers["n_diagonal"][k] == sum(d % 2 for d in taken)
+    assert int(state[0]) == twin.state
+    np.testing.assert_allclose(tau, np.array(ref_tau), rtol=1e-12)
+
+
+def test_refresh_weights_is_tau_alpha_eta_beta():
+    rng = np.random.default_rng(0)
+    tau, eta_beta = rng.uniform(0.1, 5, (30, 8)), rng.uniform(0, 3, (30, 8))
+    weight = np.empty_like(tau)
+    for alpha in (1.0, 0.5, 2.0):
+        kernel.refresh_weights(tau, eta_beta, alpha, weight)
+        np.testing.assert_allclose(weight, tau**alpha * eta_beta, rtol=1e-12)
+
+
+def _walks_on_grid(seed: int):
+    """A few arrived walks on a small grid, as kernel buffers and as reference paths."""
+    grid = random_grid(seed, size=6, density=0.1)
+    moves = grid.neighbours().cells
+    tau = np.ones((grid.n_cells, 8))
+    # a goal-seeking weight, so most ants arrive
+    weight = edge_heuristic(moves, grid.width, grid.n_cells - 1) ** 3
+    ants = 8
+    buffers = walk_buffers(ants, grid.n_cells, grid.n_cells)
+    kernel.construct_walks(
+        moves, weight, 0, grid.n_cells - 1, ants, grid.n_cells, 0.0, 0.0, 0.0, tau, tau, 1.0,
+        seed_state(seed), buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"],
+        buffers["path_len"], buffers["n_straight"], buffers["n_diagonal"], buffers["status"],
+    )
+    arrived = np.flatnonzero(buffers["status"] == kernel.ARRIVED)
+    lengths = np.full(ants, np.inf)
+    lengths[arrived] = buffers["n_straight"][arrived] + buffers["n_diagonal"][arrived] * math.sqrt(2)
+    walks = Walks(buffers["path_cells"], buffers["path_moves"], buffers["path_len"], lengths, arrived)
+    paths = [
+        (buffers["path_cells"][k, : buffers["path_len"][k]].tolist(),
+         buffers["path_moves"][k, : buffers["path_len"][k] - 1].tolist())
+        for k in arrived
+    ]
+    return grid, walks, paths, lengths[arrived].tolist()
+
+
+def _as_dict(tau: np.ndarray) -> dict:
+    return {(i, d): float(tau[i, d]) for i in range(tau.shape[0]) for d in range(8)}
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3, 4])
+def test_all_ants_deposit_equals_formulas_2_3(seed):
+    grid, walks, paths, lengths = _walks_on_grid(seed)
+    assert paths, "the walk fixture should produce arrivals"
+    rng = np.random.default_rng(seed)
+    tau = rng.uniform(0.5, 2, (grid.n_cells, 8))
+    expected = reference.all_ants_update(_as_dict(tau), paths, lengths, 0.3, 10.0, 1e-6)
+    AllAntsDeposit(10.0, 1e-6).update(tau, walks, None, 0.3, 1, False)
+    got = _as_dict(tau)
+    assert max(abs(got[e] - expected[e]) for e in expected) < 1e-12
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3, 4])
+@pytest.mark.parametrize("weaken", [False, True])
+def test_high_quality_deposit_equals_formulas_7_9(seed, weaken):
+    grid, walks, paths, lengths = _walks_on_grid(seed)
+    assert len(paths) >= 3, "the walk fixture should produce several arrivals"
+    if weaken:
+        assert max(lengths) > sum(lengths) / len(lengths), "formula 9 needs a walk longer than the mean"
+    rng = np.random.default_rng(seed)
+    tau = rng.uniform(0.5, 2, (grid.n_cells, 8))
+    k_best = int(np.argmin(lengths))
+    best = BestWalk(np.array(paths[k_best][0], np.int32), np.array(paths[k_best][1], np.int8),
+                    len(paths[k_best][0]), lengths[k_best])
+    expected = reference.high_quality_update(
+        _as_dict(tau), paths, lengths, 0.4, 10.0, 0.7, weaken, paths[k_best], lengths[k_best], 1e-6
+    )
+    # weaken_after=0 with n=1 makes the rule weaken exactly when asked to
+    rule = HighQualityDeposit(10.0, 0.7, weakening=weaken, weaken_after=0, floor=1e-6)
+    rule.update(tau, walks, best, 0.4, 1, False)
+    got = _as_dict(tau)
+    assert max(abs(got[e] - expected[e]) for e in expected) < 1e-12
+    assert tau.min() >= 1e-6
+
+
+def test_acs_global_update_touches_only_the_best_walk():
+    grid, walks, paths, lengths = _walks_on_grid(2)
+    tau = np.full((grid.n_cells, 8), 0.5)
+    k_best = int(np.argmin(lengths))
+    best = BestWalk(np.array(paths[k_best][0], np.int32), np.array(paths[k_best][1], np.int8),
+                    len(paths[k_best][0]), lengths[k_best])
+    expected = reference.acs_global_update(_as_dict(tau), paths[k_best], lengths[k_best], 0.1, 10.0)
+    ACSDeposit(10.0, 1e-6).update(tau, walks, best, 0.1, 1, False)
+    got = _as_dict(tau)
+    assert max(abs(got[e] - expected[e]) for e in expected) < 1e-12
+    changed = {e for e in got if got[e] != 0.5}
+    assert changed == set(reference.edges(*paths[k_best]))
