@@ -13,7 +13,7 @@ import math
 from pathlib import Path
 
 import numpy as np
-from PIL import Image
+from PIL import Image, UnidentifiedImageError
 
 from ..errors import AntpathError, InvalidMap, InvalidParameter, UnknownFormat
 from ..grid import GridMap
@@ -35,6 +35,11 @@ def read_gray(path: Path) -> np.ndarray:
             pixels = np.asarray(gray, dtype=np.uint8)
     except AntpathError:
         raise
+    except UnidentifiedImageError:
+        raise InvalidMap(
+            f"cannot read image {path}: pillow does not recognise its content as an image; "
+            "give a PNG, PGM or BMP file (or the extension of its real format)"
+        ) from None
     except Exception as exc:  # pillow raises UnidentifiedImageError, OSError, SyntaxError, ...
         reason = str(exc).replace("\n", " ") or type(exc).__name__
         raise InvalidMap(f"cannot read image {path}: {reason}; give a PNG, PGM or BMP file") from None

@@ -98,7 +98,7 @@ def parse_movingai(text: str, path: Path) -> np.ndarray:
     for row, line in enumerate(body):
         if len(line) != width:
             raise InvalidMap(
-                f"{path} line {5 + row}: row {row} has {len(line)} characters, the header says width {width}; "
+                f"{path} line {5 + row}: row {row + 1} has {len(line)} characters, the header says width {width}; "
                 "every row needs exactly width characters"
             )
     chars = np.frombuffer("".join(body).encode("utf-8", "replace"), dtype=np.uint8)

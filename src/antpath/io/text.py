@@ -32,7 +32,7 @@ _ASSIGNMENT = re.compile(r"^[A-Za-z_]\w*\s*=\s*")
 _COMMENT = re.compile(r"[#%].*$")
 
 
-def _rows(text: str, source: str) -> list[tuple[int, list[str]]]:
+def _rows(text: str) -> list[tuple[int, list[str]]]:
     """(line number, tokens) of each data row, comments and brackets removed."""
     lines = text.splitlines()
     # a bracket anywhere means MATLAB: a ';' then ends a row rather than separating values
@@ -74,7 +74,7 @@ def _cell_value(token: str, number: int, source: str) -> bool:
 
 def parse_text(text: str, source: str = "<text>") -> np.ndarray:
     """The blocked array of a 0/1 text matrix; ``source`` names it in error messages."""
-    rows = _rows(text, source)
+    rows = _rows(text.removeprefix("\ufeff"))
     if not rows:
         raise InvalidMap(f"{source} is empty: it has no rows of 0/1 values; write one map row per line")
     first_line, first = rows[0]
