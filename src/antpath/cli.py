@@ -68,7 +68,7 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(f"{message} (see '{self.prog} --help')")
 
 
-class _PlotError(AntpathError):
+class PlotWriteError(AntpathError):
     """The figure file could not be written (bad directory, permissions, full disk)."""
 
 
@@ -104,11 +104,11 @@ def parse_cell(text: str | None, option: str) -> tuple[int, int] | None:
 PLAN_DESCRIPTION = """\
 Plan a path on a grid map and compare it with the exact optimum.
 
-MAP is a map file, read by its extension (.txt/.csv 0-1 grid, MovingAI .map,
-ROS .yaml + image, .png/.pgm/... image, .npy), or the name of a bundled map
-(demo20, demo30). Cells are ROW,COL, zero-based, row 0 at the top. Moves are
-8-connected without corner cutting unless told otherwise; lengths are in cells
-(1 straight, sqrt 2 diagonal)."""
+MAP is a map file, read by its extension (.txt/.dat/.csv 0-1 grid, .npy array,
+.png/.pgm/.bmp image, MovingAI .map, ROS map_server .yaml; see docs/maps.md),
+or the name of a bundled map (demo20, demo30). Cells are ROW,COL, zero-based,
+row 0 at the top. Moves are 8-connected without corner cutting unless told
+otherwise; lengths are in cells (1 straight, sqrt 2 diagonal)."""
 
 PLAN_EPILOG = f"""\
 {EXIT_CODES_HELP}
@@ -163,11 +163,11 @@ def add_plan_parser(subparsers: Any) -> None:
     )
     p.add_argument(
         "--threshold", type=float, metavar="T",
-        help="images: occupancy threshold in [0, 1] (default: the format's own)",
+        help="images: a pixel is blocked when darker than T*255 (default 0.5)",
     )
     p.add_argument(
         "--unknown-as-free", action="store_true",
-        help="ROS maps and images: treat unknown cells as free (default: blocked)",
+        help="ROS maps: treat unknown cells as free (default: blocked)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of the table")
     p.add_argument("--plot", metavar="FILE.png", help="write a figure of the map and path(s) to FILE")
@@ -274,7 +274,7 @@ def run_plan(args: argparse.Namespace) -> int:
                 suptitle=f"{args.map} ({grid.height}x{grid.width})",
             )
         except OSError as exc:
-            raise _PlotError(f"cannot write plot {args.plot}: {exc.strerror or exc}") from None
+            raise PlotWriteError(f"cannot write plot {args.plot}: {exc.strerror or exc}") from None
 
     if args.json:
         where = {"map": args.map, "start": list(start), "goal": list(goal)}
