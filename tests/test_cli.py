@@ -291,3 +291,19 @@ def test_python_dash_m_antpath(tmp_path, wall_map):
     )
     assert bad.returncode == 2 and bad.stdout == ""
     assert bad.stderr.startswith("antpath: error: ") and len(bad.stderr.splitlines()) == 1
+
+
+def test_colony_run_reports_a_seed_that_reproduces_it(capsys, wall_map):
+    from antpath.planner import colony_presets
+
+    presets = list(colony_presets())
+    if not presets:
+        pytest.skip("no colony presets installed")
+    name = "tiaco" if "tiaco" in presets else presets[0]
+    code, out, _ = run(capsys, "plan", wall_map, "--algorithm", name, "--json")
+    first = json.loads(out)
+    assert code in (0, 1) and isinstance(first["seed"], int)
+    code, out, _ = run(capsys, "plan", wall_map, "--algorithm", name, "--json", "--seed", first["seed"])
+    again = json.loads(out)
+    assert again["seed"] == first["seed"]
+    assert again["path"] == first["path"] and again["length"] == first["length"]
