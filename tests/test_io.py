@@ -145,10 +145,21 @@ def test_bool_npy_and_int_npy(tmp_path):
         np.testing.assert_array_equal(load_map(tmp_path / name).blocked, ROOM)
 
 
-def test_bundled_name_and_file_name():
+def test_bundled_name_and_file_name(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     for name in bundled_names():
         assert load_map(name).name == name
         assert load_map(f"{name}.txt").name == name
+        assert load_map(Path(name)).name == name
+    # a folder in front means a file path, not a bundled name
+    with pytest.raises(MapNotFound):
+        load_map(tmp_path / "demo20")
+
+
+def test_a_real_file_wins_over_a_bundled_name(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    write(tmp_path / "demo20", "1 0\n0 0\n")
+    assert load_map("demo20").shape == (2, 2)
 
 
 # -- images --------------------------------------------------------------------------
@@ -157,6 +168,17 @@ def test_image_threshold_default_and_fraction(tmp_path):
     assert load_map(path).blocked.tolist() == [[True, True, False, False, False]]
     assert load_map(path, threshold=0.9).blocked.tolist() == [[True, True, True, True, False]]
     assert load_map(path, threshold=0.0).blocked.tolist() == [[False] * 5]
+
+
+@pytest.mark.parametrize("mode", ["1", "P", "LA", "RGBA"])
+def test_bilevel_palette_and_alpha_images(tmp_path, mode):
+    Image.fromarray(np.array([[0, 255, 0]], dtype=np.uint8)).convert(mode).save(tmp_path / "m.png")
+    assert load_map(tmp_path / "m.png").blocked.tolist() == [[True, False, True]]
+
+
+def test_ascii_pgm(tmp_path):
+    path = write(tmp_path / "a.pgm", "P2\n# written by hand\n3 1\n255\n0 128 255\n")
+    assert load_map(path).blocked.tolist() == [[True, False, False]]
 
 
 def test_colour_image_is_read_as_grayscale(tmp_path):

@@ -71,8 +71,10 @@ def _resolve(path_or_name: str | os.PathLike) -> tuple[Path, str]:
     path = Path(path_or_name)
     if path.exists():
         return path, path.name
-    if isinstance(path_or_name, str) and path_or_name.removesuffix(".txt") in bundled_names():
-        name = path_or_name.removesuffix(".txt")
+    # a bare name (no folder) that names a bundled map, given as str or Path
+    name = os.fspath(path_or_name)
+    if isinstance(name, str) and path.parent == Path(".") and name.removesuffix(".txt") in bundled_names():
+        name = name.removesuffix(".txt")
         return bundled_path(name), name
     raise MapNotFound(
         f"map {str(path_or_name)!r} not found: no such file, and not a bundled map "
