@@ -149,6 +149,16 @@ def initial_pheromone(config: ColonyConfig, n_free: int, start: Cell, goal: Cell
     return config.q / (max(n_free, 1) * estimate)
 
 
+def _already_there(grid, start, config, seed, compile_seconds, seconds) -> PlanResult:
+    """start == goal: every ant stands on the goal; no walk, no update (Q / 0 is undefined)."""
+    n = config.iterations
+    history = {"best": [0.0] * n, "best_so_far": [0.0] * n, "mean": [0.0] * n, "rho": [config.rho] * n,
+               "arrived": [config.ants] * n, "deadlocked": [0] * n}
+    return PlanResult(config.label, True, [start], 0.0, 0, seconds, seed=seed, resolution=grid.resolution,
+                      parameters=config.to_dict(), history=history, first_best_iteration=1,
+                      compile_seconds=compile_seconds)
+
+
 def run_colony(
     grid: GridMap,
     start: Cell,
@@ -180,6 +190,8 @@ def run_colony(
     max_steps = config.max_steps or n_free
     check_memory(n_cells, config.ants, max_steps)
     s, g = grid.index(start), grid.index(goal)
+    if s == g:
+        return _already_there(grid, start, config, seed, compile_seconds, time.perf_counter() - t0)
 
     eta = edge_heuristic(
         moves, grid.width, g,
