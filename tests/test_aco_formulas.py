@@ -223,5 +223,7 @@ def test_pheromone_never_goes_below_its_floor():
     moves = np.array([[2, 2, 2, 0]], np.int8)
     kernel.deposit(tau, cells, moves, np.array([4]), np.array([0]), np.array([-5.0]))
     assert tau.min() < 0
-    kernel.clamp(tau, 1e-6, math.inf)
+    weight = np.empty_like(tau)
+    kernel.settle(tau, 0.5, 1e-6, math.inf, np.ones_like(tau), 1.0, weight)
     assert tau.min() == 1e-6
+    assert (weight > 0).all()

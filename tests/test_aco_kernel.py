@@ -128,6 +128,12 @@ def _walks_on_grid(seed: int):
     return grid, walks, paths, lengths[arrived].tolist()
 
 
+def apply(rule, tau, walks, best, rho, n=1, worse=False):
+    """A deposit rule followed by the loop's settle sweep, as the colony runs them."""
+    keep, floor, ceiling = rule.update(tau, walks, best, rho, n, worse)
+    kernel.settle(tau, keep, floor, ceiling, np.ones_like(tau), 1.0, np.empty_like(tau))
+
+
 def _as_dict(tau: np.ndarray) -> dict:
     return {(i, d): float(tau[i, d]) for i in range(tau.shape[0]) for d in range(8)}
 
@@ -139,7 +145,7 @@ def test_all_ants_deposit_equals_formulas_2_3(seed):
     rng = np.random.default_rng(seed)
     tau = rng.uniform(0.5, 2, (grid.n_cells, 8))
     expected = reference.all_ants_update(_as_dict(tau), paths, lengths, 0.3, 10.0, 1e-6)
-    AllAntsDeposit(10.0, 1e-6).update(tau, walks, None, 0.3, 1, False)
+    apply(AllAntsDeposit(10.0, 1e-6), tau, walks, None, 0.3)
     got = _as_dict(tau)
     assert max(abs(got[e] - expected[e]) for e in expected) < 1e-12
 
@@ -161,7 +167,7 @@ def test_high_quality_deposit_equals_formulas_7_9(seed, weaken):
     )
     # weaken_after=0 with n=1 makes the rule weaken exactly when asked to
     rule = HighQualityDeposit(10.0, 0.7, weakening=weaken, weaken_after=0, floor=1e-6)
-    rule.update(tau, walks, best, 0.4, 1, False)
+    apply(rule, tau, walks, best, 0.4)
     got = _as_dict(tau)
     assert max(abs(got[e] - expected[e]) for e in expected) < 1e-12
     assert tau.min() >= 1e-6
@@ -174,7 +180,7 @@ def test_acs_global_update_touches_only_the_best_walk():
     best = BestWalk(np.array(paths[k_best][0], np.int32), np.array(paths[k_best][1], np.int8),
                     len(paths[k_best][0]), lengths[k_best])
     expected = reference.acs_global_update(_as_dict(tau), paths[k_best], lengths[k_best], 0.1, 10.0)
-    ACSDeposit(10.0, 1e-6).update(tau, walks, best, 0.1, 1, False)
+    apply(ACSDeposit(10.0, 1e-6), tau, walks, best, 0.1)
     got = _as_dict(tau)
     assert max(abs(got[e] - expected[e]) for e in expected) < 1e-12
     changed = {e for e in got if got[e] != 0.5}

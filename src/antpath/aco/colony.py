@@ -76,11 +76,11 @@ def ensure_compiled() -> float:
     # the neighbour table is always read-only, which numba compiles as its own type
     kernel.construct_walks(_readonly(moves), weight, 0, 1, 1, 2, 0.5, 0.1, 1.0, tau, eta_beta, 1.0,
                            rng, visited, 0, cells, mv, n, ns, nd, st)
-    kernel.evaporate(tau, 0.5)
     kernel.deposit(tau, cells, mv, n, np.zeros(1, np.int64), np.ones(1))
     kernel.deposit_one(tau, cells[0], mv[0], 2, 1.0)
     kernel.evaporate_walk(tau, cells[0], mv[0], 2, 0.5)
-    kernel.clamp(tau, 0.1, 10.0)
+    kernel.settle(tau, 0.5, 0.1, 10.0, eta_beta, 1.0, weight)
+    kernel.settle(tau, 0.5, 0.1, 10.0, eta_beta, 2.0, weight)
     _compiled = True
     return time.perf_counter() - t0
 
@@ -153,7 +153,7 @@ def _already_there(grid, start, config, seed, compile_seconds, seconds) -> PlanR
     """start == goal: every ant stands on the goal; no walk, no update (Q / 0 is undefined)."""
     n = config.iterations
     history = {"best": [0.0] * n, "best_so_far": [0.0] * n, "mean": [0.0] * n, "rho": [config.rho] * n,
-               "arrived": [config.ants] * n, "deadlocked": [0] * n}
+               "arrived": [config.ants] * n, "deadlocked": [0] * n, "steps": [0] * n}
     return PlanResult(config.label, True, [start], 0.0, 0, seconds, seed=seed, resolution=grid.resolution,
                       parameters=config.to_dict(), history=history, first_best_iteration=1,
                       compile_seconds=compile_seconds)
@@ -220,14 +220,15 @@ def run_colony(
     history = {name: np.full(iterations, np.nan) for name in ("best", "best_so_far", "mean", "rho")}
     arrived_count = np.zeros(iterations, dtype=np.int64)
     deadlocked_count = np.zeros(iterations, dtype=np.int64)
+    step_count = np.zeros(iterations, dtype=np.int64)
 
     best: BestWalk | None = None
     best_length = math.inf
     first_best = None
     stagnant = 0
     lengths = np.empty(ants)
+    kernel.refresh_weights(tau, eta_beta, config.alpha, weight)
     for n in range(1, iterations + 1):
-        kernel.refresh_weights(tau, eta_beta, config.alpha, weight)
         stamp = kernel.construct_walks(
             moves, weight, s, g, ants, max_steps, config.q0,
             config.local_xi, local_tau0, tau, eta_beta, config.alpha,
@@ -255,7 +256,9 @@ def run_colony(
         worse = len(arrived) > 0 and iteration_best > best_length
         rho = schedule.rho(n, stagnant, worse)
         walks = Walks(path_cells, path_moves, path_len, lengths, arrived)
-        deposit_rule.update(tau, walks, best, rho, n, worse)
+        keep, floor, ceiling = deposit_rule.update(tau, walks, best, rho, n, worse)
+        # evaporation, bounds and next iteration's weights in one sweep over the edges
+        kernel.settle(tau, keep, floor, ceiling, eta_beta, config.alpha, weight)
 
         i = n - 1
         history["best"][i] = iteration_best
@@ -264,6 +267,7 @@ def run_colony(
         history["rho"][i] = rho
         arrived_count[i] = len(arrived)
         deadlocked_count[i] = int((status == kernel.DEADLOCKED).sum())
+        step_count[i] = int(path_len.sum()) - ants
     seconds = time.perf_counter() - t0
 
     if best is None:
@@ -276,6 +280,7 @@ def run_colony(
     result_history = {name: values.tolist() for name, values in history.items()}
     result_history["arrived"] = arrived_count.tolist()
     result_history["deadlocked"] = deadlocked_count.tolist()
+    result_history["steps"] = step_count.tolist()
     result = PlanResult(
         algorithm=config.label,
         found=best is not None,

@@ -160,15 +160,6 @@ def construct_walks(
 
 
 @njit(cache=True)
-def evaporate(tau, keep):
-    """tau <- keep * tau on every edge (keep = 1 - rho)."""
-    n, k = tau.shape
-    for i in range(n):
-        for d in range(k):
-            tau[i, d] *= keep
-
-
-@njit(cache=True)
 def deposit(tau, path_cells, path_moves, path_len, ants, amounts):
     """Add ``amounts[m]`` on every edge of ant ``ants[m]``'s walk."""
     for m in range(ants.shape[0]):
@@ -193,13 +184,23 @@ def evaporate_walk(tau, cells, moves, n, keep):
 
 
 @njit(cache=True)
-def clamp(tau, floor, ceiling):
-    """Keep pheromone in [floor, ceiling] so no probability goes negative or explodes."""
+def settle(tau, keep, floor, ceiling, eta_beta, alpha, weight):
+    """One pass over every edge: evaporate, clamp, and refresh the weight.
+
+    tau <- min(max(keep * tau, floor), ceiling); weight <- tau**alpha * eta**beta.
+    Deposit rules add ``amount / keep`` before this pass, so the result is
+    keep * tau + amount, the update of formulas 2 and 7, in one sweep of memory.
+    """
     n, k = tau.shape
     for i in range(n):
         for d in range(k):
-            t = tau[i, d]
+            t = keep * tau[i, d]
             if t < floor:
-                tau[i, d] = floor
+                t = floor
             elif t > ceiling:
-                tau[i, d] = ceiling
+                t = ceiling
+            tau[i, d] = t
+            if alpha == 1.0:
+                weight[i, d] = t * eta_beta[i, d]
+            else:
+                weight[i, d] = t**alpha * eta_beta[i, d]

@@ -1,7 +1,8 @@
 """The colony's pluggable rules: evaporation schedule and pheromone deposit.
 
 Each rule is a small object the colony loop calls once per iteration; the per-edge work
-is done by the kernel. The formulas are the paper's (NOTES sections 2-3):
+is done by the kernel. A deposit rule adds its amounts and returns the :class:`Settle`
+that the loop's one sweep over every edge applies (evaporation and bounds). The formulas are the paper's (NOTES sections 2-3):
 
 - :class:`FixedEvaporation`: a constant rho (basic ACO).
 - :class:`AdaptiveEvaporation`: rho(n) of formula 6, with its triggers.
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -88,6 +90,18 @@ class AdaptiveEvaporation:
 
 
 # -- deposit --------------------------------------------------------------------------
+class Settle(NamedTuple):
+    """What the one-pass sweep after a deposit does: tau <- clip(keep * tau, floor, ceiling).
+
+    A deposit rule adds its amounts divided by ``keep`` first, so the sweep leaves
+    keep * tau + amount on the walked edges (see :func:`kernel.settle`).
+    """
+
+    keep: float
+    floor: float
+    ceiling: float = math.inf
+
+
 @dataclass
 class Walks:
     """This iteration's walks, as the kernel left them (views on the run's buffers)."""
@@ -126,12 +140,12 @@ class AllAntsDeposit:
     def __init__(self, q: float, floor: float):
         self.q, self.floor = q, floor
 
-    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> None:
-        kernel.evaporate(tau, 1.0 - rho)
+    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> Settle:
+        keep = 1.0 - rho
         if len(walks.arrived):
             amounts = self.q / walks.lengths[walks.arrived]
-            kernel.deposit(tau, walks.cells, walks.moves, walks.length_steps, walks.arrived, amounts)
-        kernel.clamp(tau, self.floor, math.inf)
+            kernel.deposit(tau, walks.cells, walks.moves, walks.length_steps, walks.arrived, amounts / keep)
+        return Settle(keep, self.floor)
 
 
 class HighQualityDeposit:
@@ -160,15 +174,15 @@ class HighQualityDeposit:
             dtau[longer] = -(((n_max - ranks[longer] + 1) / n_max) ** self.lam) * self.q / mean
         return dtau
 
-    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> None:
-        kernel.evaporate(tau, 1.0 - rho)
+    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> Settle:
+        keep = 1.0 - rho
         if len(walks.arrived):
             weaken = self.weakening and (n > self.weaken_after or worse)
             dtau = self.amounts(walks.lengths[walks.arrived], weaken)
-            kernel.deposit(tau, walks.cells, walks.moves, walks.length_steps, walks.arrived, rho * dtau)
+            kernel.deposit(tau, walks.cells, walks.moves, walks.length_steps, walks.arrived, rho * dtau / keep)
             if weaken and best is not None:
-                kernel.deposit_one(tau, best.cells, best.moves, best.n, rho * self.q / best.length)
-        kernel.clamp(tau, self.floor, math.inf)
+                kernel.deposit_one(tau, best.cells, best.moves, best.n, rho * self.q / best.length / keep)
+        return Settle(keep, self.floor)
 
 
 class ACSDeposit:
@@ -181,11 +195,11 @@ class ACSDeposit:
     def __init__(self, q: float, floor: float):
         self.q, self.floor = q, floor
 
-    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> None:
-        if best is None:
-            return
-        kernel.evaporate_walk(tau, best.cells, best.moves, best.n, 1.0 - rho)
-        kernel.deposit_one(tau, best.cells, best.moves, best.n, rho * self.q / best.length)
+    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> Settle:
+        if best is not None:
+            kernel.evaporate_walk(tau, best.cells, best.moves, best.n, 1.0 - rho)
+            kernel.deposit_one(tau, best.cells, best.moves, best.n, rho * self.q / best.length)
+        return Settle(1.0, self.floor)
 
 
 class MaxMinDeposit:
@@ -207,14 +221,13 @@ class MaxMinDeposit:
         tau_min = tau_max * (1.0 - root) / ((self.AVERAGE_CHOICES - 1.0) * root)
         return max(tau_min, self.floor), tau_max
 
-    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> None:
-        kernel.evaporate(tau, 1.0 - rho)
+    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> Settle:
+        keep = 1.0 - rho
         if len(walks.arrived):
-            lengths = walks.lengths[walks.arrived]
-            winner = walks.arrived[np.argmin(lengths) : np.argmin(lengths) + 1]
-            kernel.deposit(tau, walks.cells, walks.moves, walks.length_steps, winner, self.q / walks.lengths[winner])
-        if best is not None:
-            tau_min, tau_max = self.bounds(best)
-            kernel.clamp(tau, tau_min, tau_max)
-        else:
-            kernel.clamp(tau, self.floor, math.inf)
+            k = int(np.argmin(walks.lengths[walks.arrived]))
+            winner = walks.arrived[k : k + 1]
+            kernel.deposit(tau, walks.cells, walks.moves, walks.length_steps, winner,
+                           self.q / walks.lengths[winner] / keep)
+        if best is None:
+            return Settle(keep, self.floor)
+        return Settle(keep, *self.bounds(best))
