@@ -38,6 +38,7 @@ def walk_buffers(ants: int, max_steps: int, n_cells: int):
         n_diagonal=np.zeros(ants, np.int64),
         status=np.zeros(ants, np.int8),
         visited=np.zeros(n_cells, np.int64),
+        retreats=np.zeros(ants, np.int64),
     )
 
 
@@ -60,8 +61,9 @@ STATUS = {kernel.ARRIVED: "arrived", kernel.DEADLOCKED: "deadlocked", kernel.TOO
     local_xi=st.sampled_from([0.0, 0.1]),
     alpha=st.sampled_from([1.0, 2.0]),
     max_steps=st.sampled_from([5, 64]),
+    backtrack=st.booleans(),
 )
-def test_kernel_walks_equal_reference_walks(map_seed, rng_seed, q0, local_xi, alpha, max_steps):
+def test_kernel_walks_equal_reference_walks(map_seed, rng_seed, q0, local_xi, alpha, max_steps, backtrack):
     grid = random_grid(map_seed)
     moves = grid.neighbours().cells
     rng = np.random.default_rng(map_seed)
@@ -75,14 +77,15 @@ def test_kernel_walks_equal_reference_walks(map_seed, rng_seed, q0, local_xi, al
     state = seed_state(rng_seed)
     twin = reference.XorShift64Star(int(state[0]))
     kernel.construct_walks(
-        moves, weight, 0, grid.n_cells - 1, ants, max_steps, q0, local_xi, 1.5, tau, eta_beta, alpha,
-        state, buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"], buffers["path_len"],
-        buffers["n_straight"], buffers["n_diagonal"], buffers["status"],
+        moves, weight, 0, grid.n_cells - 1, ants, max_steps, q0, backtrack, local_xi, 1.5, tau, eta_beta,
+        alpha, state, buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"], buffers["path_len"],
+        buffers["n_straight"], buffers["n_diagonal"], buffers["status"], buffers["retreats"],
     )
     for k in range(ants):
         cells, taken, status = reference.ant_walk(
             moves.tolist(), ref_weight, 0, grid.n_cells - 1, max_steps, twin,
             q0=q0, local_xi=local_xi, local_tau0=1.5, tau=ref_tau, eta_beta=eta_beta.tolist(), alpha=alpha,
+            backtrack=backtrack,
         )
         n = int(buffers["path_len"][k])
         assert buffers["path_cells"][k, :n].tolist() == cells
@@ -112,9 +115,10 @@ def _walks_on_grid(seed: int):
     ants = 8
     buffers = walk_buffers(ants, grid.n_cells, grid.n_cells)
     kernel.construct_walks(
-        moves, weight, 0, grid.n_cells - 1, ants, grid.n_cells, 0.0, 0.0, 0.0, tau, tau, 1.0,
+        moves, weight, 0, grid.n_cells - 1, ants, grid.n_cells, 0.0, False, 0.0, 0.0, tau, tau, 1.0,
         seed_state(seed), buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"],
         buffers["path_len"], buffers["n_straight"], buffers["n_diagonal"], buffers["status"],
+        buffers["retreats"],
     )
     arrived = np.flatnonzero(buffers["status"] == kernel.ARRIVED)
     lengths = np.full(ants, np.inf)

@@ -125,3 +125,28 @@ def test_tiaco_ablation_switches_change_one_rule_each():
         off = base.with_overrides(**change)
         differing = {k for k, v in off.to_dict().items() if base.to_dict()[k] != v}
         assert differing == set(change), name
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(case=maps_with_endpoints(), preset=st.sampled_from(PRESET_NAMES), seed=st.integers(0, 2**32))
+def test_backtracking_ants_all_arrive_exactly_when_a_path_exists(case, preset, seed):
+    grid, start, goal = case
+    r = antpath.plan(grid, start, goal, algorithm=preset, seed=seed, ants=6, iterations=3, backtrack=True)
+    exact = antpath.plan(grid, start, goal, algorithm="dijkstra")
+    assert r.found == exact.found
+    if exact.found and start != goal:
+        assert r.history["arrived"] == [6, 6, 6] and r.history["deadlocked"] == [0, 0, 0]
+        assert validate_path(grid, r.path, start, goal, claimed_length=r.length) is None
+        assert len(set(r.path)) == len(r.path)
+
+
+def test_backtracking_rescues_ants_from_the_pocket():
+    blocked = np.zeros((7, 7), dtype=bool)
+    blocked[1:6, 1] = blocked[1, 1:4] = blocked[5, 1:4] = True
+    blocked[2:5, 3] = False
+    grid = GridMap(blocked)
+    plain = antpath.plan(grid, (3, 2), (3, 6), algorithm="aco", seed=0, ants=30, iterations=5, beta=0.0)
+    rescued = antpath.plan(grid, (3, 2), (3, 6), algorithm="aco", seed=0, ants=30, iterations=5, beta=0.0,
+                           backtrack=True)
+    assert sum(plain.history["deadlocked"]) > 0
+    assert sum(rescued.history["deadlocked"]) == 0 and sum(rescued.history["retreats"]) > 0

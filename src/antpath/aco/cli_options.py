@@ -58,6 +58,7 @@ _HELP = {
     "local_xi": "ACS local update strength xi (0 = none)",
     "p_best": "MMAS p_best, which sets tau_min",
     "tau_floor": "smallest pheromone on any edge",
+    "backtrack": "a deadlocked ant steps back along its walk instead of being dropped (not in the paper)",
     "max_steps": "longest walk in moves (0 = number of free cells)",
 }
 _CHOICES = {

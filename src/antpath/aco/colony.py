@@ -74,8 +74,8 @@ def ensure_compiled() -> float:
     rng = np.array([1], dtype=np.uint64)
     visited = np.zeros(2, dtype=np.int64)
     # the neighbour table is always read-only, which numba compiles as its own type
-    kernel.construct_walks(_readonly(moves), weight, 0, 1, 1, 2, 0.5, 0.1, 1.0, tau, eta_beta, 1.0,
-                           rng, visited, 0, cells, mv, n, ns, nd, st)
+    kernel.construct_walks(_readonly(moves), weight, 0, 1, 1, 2, 0.5, True, 0.1, 1.0, tau, eta_beta, 1.0,
+                           rng, visited, 0, cells, mv, n, ns, nd, st, ns.copy())
     kernel.deposit(tau, cells, mv, n, np.zeros(1, np.int64), np.ones(1))
     kernel.deposit_one(tau, cells[0], mv[0], 2, 1.0)
     kernel.evaporate_walk(tau, cells[0], mv[0], 2, 0.5)
@@ -153,7 +153,8 @@ def _already_there(grid, start, config, seed, compile_seconds, seconds) -> PlanR
     """start == goal: every ant stands on the goal; no walk, no update (Q / 0 is undefined)."""
     n = config.iterations
     history = {"best": [0.0] * n, "best_so_far": [0.0] * n, "mean": [0.0] * n, "rho": [config.rho] * n,
-               "arrived": [config.ants] * n, "deadlocked": [0] * n, "steps": [0] * n}
+               "arrived": [config.ants] * n, "deadlocked": [0] * n, "steps": [0] * n,
+               "retreats": [0] * n}
     return PlanResult(config.label, True, [start], 0.0, 0, seconds, seed=seed, resolution=grid.resolution,
                       parameters=config.to_dict(), history=history, first_best_iteration=1,
                       compile_seconds=compile_seconds)
@@ -211,6 +212,7 @@ def run_colony(
     n_straight = np.zeros(ants, dtype=np.int64)
     n_diagonal = np.zeros(ants, dtype=np.int64)
     status = np.zeros(ants, dtype=np.int8)
+    retreats = np.zeros(ants, dtype=np.int64)
     visited = np.zeros(n_cells, dtype=np.int64)
     rng_state = seed_state(seed)
     stamp = 0
@@ -221,6 +223,7 @@ def run_colony(
     arrived_count = np.zeros(iterations, dtype=np.int64)
     deadlocked_count = np.zeros(iterations, dtype=np.int64)
     step_count = np.zeros(iterations, dtype=np.int64)
+    retreat_count = np.zeros(iterations, dtype=np.int64)
 
     best: BestWalk | None = None
     best_length = math.inf
@@ -230,10 +233,10 @@ def run_colony(
     kernel.refresh_weights(tau, eta_beta, config.alpha, weight)
     for n in range(1, iterations + 1):
         stamp = kernel.construct_walks(
-            moves, weight, s, g, ants, max_steps, config.q0,
+            moves, weight, s, g, ants, max_steps, config.q0, config.backtrack,
             config.local_xi, local_tau0, tau, eta_beta, config.alpha,
             rng_state, visited, stamp,
-            path_cells, path_moves, path_len, n_straight, n_diagonal, status,
+            path_cells, path_moves, path_len, n_straight, n_diagonal, status, retreats,
         )
         arrived = np.flatnonzero(status == kernel.ARRIVED)
         # the same sum as metrics.path_length, so reported lengths match the path bit for bit
@@ -267,7 +270,8 @@ def run_colony(
         history["rho"][i] = rho
         arrived_count[i] = len(arrived)
         deadlocked_count[i] = int((status == kernel.DEADLOCKED).sum())
-        step_count[i] = int(path_len.sum()) - ants
+        step_count[i] = int(path_len.sum()) - ants + 2 * int(retreats.sum())
+        retreat_count[i] = int(retreats.sum())
     seconds = time.perf_counter() - t0
 
     if best is None:
@@ -281,6 +285,7 @@ def run_colony(
     result_history["arrived"] = arrived_count.tolist()
     result_history["deadlocked"] = deadlocked_count.tolist()
     result_history["steps"] = step_count.tolist()
+    result_history["retreats"] = retreat_count.tolist()
     result = PlanResult(
         algorithm=config.label,
         found=best is not None,

@@ -66,6 +66,8 @@ class ColonyConfig:
     local_xi: float = 0.0  # ACS local update strength
     # MMAS
     p_best: float = 0.05
+    # remedies for hard maps (not in the paper)
+    backtrack: bool = False  # a stuck ant steps back along its walk instead of dying
     # safety
     tau_floor: float = 1e-6
     max_steps: int = 0  # walk bound in moves; 0 means the number of free cells

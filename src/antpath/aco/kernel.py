@@ -69,10 +69,10 @@ def refresh_weights(tau, eta_beta, alpha, weight):
 
 @njit(cache=True)
 def construct_walks(
-    moves, weight, start, goal, n_ants, max_steps, q0,
+    moves, weight, start, goal, n_ants, max_steps, q0, backtrack,
     local_xi, local_tau0, tau, eta_beta, alpha,
     rng_state, visited, stamp,
-    path_cells, path_moves, path_len, n_straight, n_diagonal, status,
+    path_cells, path_moves, path_len, n_straight, n_diagonal, status, retreats,
 ):
     """Walk ``n_ants`` ants from start, each avoiding the cells it has visited (taboo list).
 
@@ -80,6 +80,11 @@ def construct_walks(
     pseudo-random-proportional rule), else a move drawn with probability proportional
     to its weight (formula 1). With ``local_xi > 0`` each traversed edge gets ACS's
     local update ``tau <- (1 - xi) tau + xi tau0`` and its weight is refreshed at once.
+
+    A deadlocked ant (no unvisited free neighbour) stops, as the paper has it, unless
+    ``backtrack``: then it steps back along its own walk, the dead cell staying taboo,
+    and goes on from there (``retreats[k]`` counts those steps). Every cell is entered
+    at most once either way, so a walk ends within 2 x cells steps.
 
     ``visited`` holds, per cell, the stamp of the last ant that entered it, so it never
     needs clearing. Returns the next free stamp. Ant ``k``'s walk is
@@ -93,6 +98,7 @@ def construct_walks(
         length = 1
         straight = 0
         diagonal = 0
+        back = 0
         state = DEADLOCKED
         while True:
             if cell == goal:
@@ -115,6 +121,15 @@ def construct_walks(
                         best_w = w
                         best_d = d
             if n_allowed == 0:
+                if backtrack and length > 1:
+                    length -= 1
+                    if path_moves[k, length - 1] & 1:
+                        diagonal -= 1
+                    else:
+                        straight -= 1
+                    cell = path_cells[k, length - 1]
+                    back += 1
+                    continue
                 break  # deadlocked: no unvisited free neighbour
             chosen = -1
             if q0 > 0.0 and next_uniform(rng_state) < q0:
@@ -156,6 +171,7 @@ def construct_walks(
         n_straight[k] = straight
         n_diagonal[k] = diagonal
         status[k] = state
+        retreats[k] = back
     return stamp
 
 

@@ -86,9 +86,12 @@ def ant_step(moves, weight, cell: int, visited: set[int], rng: XorShift64Star, q
 def ant_walk(
     moves, weight, start: int, goal: int, max_steps: int, rng: XorShift64Star,
     q0: float = 0.0, local_xi: float = 0.0, local_tau0: float = 0.0, tau=None, eta_beta=None,
-    alpha: float = 1.0,
+    alpha: float = 1.0, backtrack: bool = False,
 ) -> tuple[list[int], list[int], str]:
-    """One ant's walk: (cells, moves, status) with status 'arrived', 'deadlocked' or 'too_long'."""
+    """One ant's walk: (cells, moves, status) with status 'arrived', 'deadlocked' or 'too_long'.
+
+    With ``backtrack`` a stuck ant steps back along its walk (the dead cell stays taboo).
+    """
     cells, taken = [start], []
     visited = {start}
     cell = start
@@ -98,6 +101,11 @@ def ant_walk(
         if len(cells) > max_steps:
             return cells, taken, "too_long"
         d = ant_step(moves, weight, cell, visited, rng, q0)
+        if d < 0 and backtrack and len(cells) > 1:
+            cells.pop()
+            taken.pop()
+            cell = cells[-1]
+            continue
         if d < 0:
             return cells, taken, "deadlocked"
         if local_xi > 0:
