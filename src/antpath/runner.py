@@ -1,0 +1,521 @@
+"""Campaigns: many planner runs, in parallel, appended to one CSV that survives a kill.
+
+A :class:`RunSpec` names one run (map, start, goal, algorithm, seed, parameter overrides,
+free-form tags) and has a stable :attr:`RunSpec.key`. :func:`run_campaign` executes a list
+of them in-process, over local processes or on a dask cluster, and appends one CSV row
+per finished run. Each row is one ``write()`` of a complete line followed by ``fsync``,
+so a SIGKILL loses at most the run in flight; ``resume=True`` runs only the keys not yet
+in the file. A run is a pure function of its spec, so the rows (timing columns aside) are
+the same whatever the number of workers or the scheduler.
+
+Examples
+--------
+>>> import tempfile, pathlib
+>>> from antpath.runner import RunSpec, run_campaign, read_rows
+>>> specs = [RunSpec("demo20", "tiaco", seed=s, params={"iterations": 5}) for s in (1, 2)]
+>>> out = pathlib.Path(tempfile.mkdtemp()) / "runs.csv"
+>>> run_campaign(specs, out, progress=False).ran
+2
+>>> [row["seed"] for row in read_rows(out)]
+['1', '2']
+>>> run_campaign(specs, out, resume=True, progress=False).ran  # nothing left to do
+0
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import sys
+import time
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, TextIO
+
+from .errors import AntpathError
+from .grid import GridMap
+from .result import PlanResult
+
+Cell = tuple[int, int]
+
+#: columns that measure the machine, not the algorithm: they differ between equal runs
+TIMING_COLUMNS = ("seconds", "compile_seconds")
+
+DASK_MISSING = "--scheduler needs the optional extra: pip install 'antpath[dask]'"
+
+
+class CampaignError(AntpathError):
+    """A campaign cannot start or continue (existing CSV, mismatched header, no dask)."""
+
+
+# -- the run spec ---------------------------------------------------------------------
+def _frozen_items(value: Mapping[str, Any] | Iterable[tuple[str, Any]] | None) -> tuple:
+    items = dict(value or {})
+    return tuple(sorted(items.items()))
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One planner run: everything :func:`antpath.plan` needs, plus tags for the report.
+
+    ``map`` is a map file or a bundled map name; ``start``/``goal`` default to the map's
+    corners; ``params`` are keyword arguments of :func:`antpath.plan` (colony parameters,
+    ``connectivity``, ``robot_radius``, ...); ``tags`` are free-form labels copied into the
+    row (e.g. ``{"scenario": "ablation", "variant": "no_directional"}``).
+
+    Examples
+    --------
+    >>> RunSpec("demo20", "aco", seed=3, params={"rho": 0.5}, tags={"table": "main"}).key
+    'demo20|corner|corner|aco|3|rho=0.5|table=main'
+    """
+
+    map: str
+    algorithm: str
+    seed: int | None = None
+    start: Cell | None = None
+    goal: Cell | None = None
+    params: tuple = ()
+    tags: tuple = ()
+
+    def __post_init__(self) -> None:
+        # dicts in, sorted tuples stored: the spec stays hashable and its key stable
+        object.__setattr__(self, "map", str(self.map))
+        object.__setattr__(self, "params", _frozen_items(self.params))
+        object.__setattr__(self, "tags", _frozen_items(self.tags))
+        for name in ("start", "goal"):
+            cell = getattr(self, name)
+            if cell is not None:
+                object.__setattr__(self, name, (int(cell[0]), int(cell[1])))
+
+    @property
+    def key(self) -> str:
+        """A stable identity: equal specs have equal keys, in every process and session."""
+
+        def cell(c: Cell | None) -> str:
+            return "corner" if c is None else f"{c[0]},{c[1]}"
+
+        def pairs(items: tuple) -> str:
+            return ";".join(f"{k}={v}" for k, v in items)
+
+        return "|".join((self.map, cell(self.start), cell(self.goal), self.algorithm,
+                         str(self.seed), pairs(self.params), pairs(self.tags)))
+
+    @property
+    def parameters(self) -> dict[str, Any]:
+        return dict(self.params)
+
+    @property
+    def tag_dict(self) -> dict[str, Any]:
+        return dict(self.tags)
+
+
+# -- one run --------------------------------------------------------------------------
+#: maps already read by this process; a worker reads each map once per campaign
+_MAPS: dict[str, GridMap] = {}
+
+
+def load_cached(map_ref: str) -> GridMap:
+    """:func:`antpath.load_map`, remembered per process (maps are immutable)."""
+    grid = _MAPS.get(map_ref)
+    if grid is None:
+        from .io import load_map
+
+        grid = _MAPS[map_ref] = load_map(map_ref)
+    return grid
+
+
+def plan_spec(spec: RunSpec) -> PlanResult:
+    """Run one spec and return the full result (path, history, pheromone)."""
+    from .planner import plan
+
+    grid = load_cached(spec.map)
+    return plan(grid, spec.start, spec.goal, algorithm=spec.algorithm, seed=spec.seed, **spec.parameters)
+
+
+def _json(values: Sequence[Any] | None) -> str:
+    if values is None:
+        return ""
+    # inf (no ant arrived yet) and nan become null: strict JSON, readable anywhere
+    clean = [None if isinstance(v, float) and not math.isfinite(v) else v for v in values]
+    return json.dumps(clean, separators=(",", ":"))
+
+
+def _config_fields() -> list[str]:
+    from .aco.config import ColonyConfig
+
+    return [f.name for f in fields(ColonyConfig) if f.name != "label"]
+
+
+def result_row(spec: RunSpec, result: PlanResult) -> dict[str, Any]:
+    """The default CSV row: the spec, the outcome, every colony parameter, the history.
+
+    ``best_so_far`` (per iteration, JSON) and ``path`` (JSON list of [row, col]) let
+    convergence and path figures be drawn from the CSV alone. Exact planners leave the
+    parameter columns empty, so every row of a campaign has the same columns.
+    """
+    grid = load_cached(spec.map)
+    start, goal = grid.corners
+    start = spec.start or start
+    goal = spec.goal or goal
+    row: dict[str, Any] = {
+        "key": spec.key,
+        "map": spec.map,
+        "map_name": grid.name,
+        "size": f"{grid.height}x{grid.width}",
+        "start": f"{start[0]},{start[1]}",
+        "goal": f"{goal[0]},{goal[1]}",
+        "algorithm": spec.algorithm,
+        "seed": "" if spec.seed is None else spec.seed,
+    }
+    for name, value in spec.tags:
+        if name in row:
+            raise CampaignError(f"tag {name!r} would overwrite the row's own column of that name")
+        row[name] = value
+    row.update({
+        "found": result.found,
+        "length": result.length if result.found else "",
+        "optimal_length": "" if result.optimal_length is None else result.optimal_length,
+        "gap": "" if result.gap is None else result.gap,
+        "turns": result.turns if result.found else "",
+        "first_best_iteration": "" if result.first_best_iteration is None else result.first_best_iteration,
+        "seconds": result.seconds,
+        "compile_seconds": result.compile_seconds,
+    })
+    for name in _config_fields():
+        row[name] = result.parameters.get(name, "")
+    history = result.history or {}
+    row["best_so_far"] = _json(history.get("best_so_far"))
+    row["path"] = json.dumps([[int(r), int(c)] for r, c in result.path], separators=(",", ":"))
+    return row
+
+
+RowFn = Callable[[RunSpec, PlanResult], Mapping[str, Any]]
+
+
+def execute(spec: RunSpec, row_fn: RowFn = result_row) -> dict[str, Any]:
+    """Run one spec and turn the result into a flat row (what each worker calls)."""
+    return dict(row_fn(spec, plan_spec(spec)))
+
+
+# -- the CSV --------------------------------------------------------------------------
+def _line(values: Sequence[Any]) -> bytes:
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="\n").writerow(values)
+    text = buffer.getvalue()
+    if text.count("\n") != 1:
+        # a newline inside a field would make a half-written row look complete on resume
+        raise CampaignError("a CSV value contains a newline; rows must be single lines")
+    return text.encode("utf-8")
+
+
+class RowWriter:
+    """Appends rows to a CSV, one ``write()`` + ``fsync`` per complete line."""
+
+    def __init__(self, path: Path, header: list[str] | None) -> None:
+        self.path = path
+        self.header = header
+        self._fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+
+    def _write(self, data: bytes) -> None:
+        view = memoryview(data)
+        while view:
+            written = os.write(self._fd, view)
+            view = view[written:]
+        os.fsync(self._fd)
+
+    def write(self, row: Mapping[str, Any]) -> None:
+        if self.header is None:
+            self.header = list(row)
+            self._write(_line(self.header))
+        extra = [k for k in row if k not in self.header]
+        if extra:
+            raise CampaignError(
+                f"{self.path}: the row has columns the CSV header lacks ({', '.join(extra)}); "
+                "write to a new file"
+            )
+        self._write(_line(["" if row.get(k) is None else row.get(k, "") for k in self.header]))
+
+    def close(self) -> None:
+        os.close(self._fd)
+
+
+def trim_partial_line(path: Path) -> int:
+    """Cut a trailing line without its newline (a write killed midway); return bytes cut."""
+    size = path.stat().st_size
+    if size == 0:
+        return 0
+    with open(path, "rb+") as f:
+        f.seek(size - 1)
+        if f.read(1) == b"\n":
+            return 0
+        # search backwards for the last complete line
+        block = 1 << 16
+        end = size
+        while end > 0:
+            begin = max(0, end - block)
+            f.seek(begin)
+            chunk = f.read(end - begin)
+            i = chunk.rfind(b"\n")
+            if i >= 0:
+                keep = begin + i + 1
+                break
+            end = begin
+        else:
+            keep = 0
+        f.truncate(keep)
+        f.flush()
+        os.fsync(f.fileno())
+    return size - keep
+
+
+def read_rows(path: str | os.PathLike) -> list[dict[str, str]]:
+    """The complete rows of a campaign CSV, as strings (a trailing partial line is ignored)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if data and not data.endswith(b"\n"):
+        data = data[: data.rfind(b"\n") + 1]
+    return list(csv.DictReader(io.StringIO(data.decode("utf-8"))))
+
+
+def _existing(path: Path) -> tuple[list[str] | None, set[str]]:
+    rows = read_rows(path)
+    with open(path, newline="", encoding="utf-8") as f:
+        header = next(csv.reader(f), None)
+    if header is not None and "key" not in header:
+        raise CampaignError(f"{path}: no 'key' column, so it is not a campaign CSV and cannot be resumed")
+    return header, {row["key"] for row in rows}
+
+
+def comparable(rows: Iterable[Mapping[str, Any]], drop: Sequence[str] = TIMING_COLUMNS) -> list[dict]:
+    """Rows without their timing columns, sorted by key: equal for equal campaigns."""
+    out = [{k: v for k, v in row.items() if k not in drop} for row in rows]
+    return sorted(out, key=lambda r: r["key"])
+
+
+# -- progress -------------------------------------------------------------------------
+def _clock(seconds: float) -> str:
+    seconds = int(round(seconds))
+    h, rest = divmod(seconds, 3600)
+    m, s = divmod(rest, 60)
+    return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
+
+
+class Progress:
+    """A one-line text progress bar: runs done/total, elapsed, estimated time left."""
+
+    def __init__(self, total: int, stream: TextIO | None = None, enabled: bool | None = None) -> None:
+        self.stream = sys.stderr if stream is None else stream
+        tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.enabled = tty if enabled is None else enabled
+        self.tty = tty
+        self.total = total
+        self.done = 0
+        self.t0 = time.monotonic()
+        self._last = -math.inf
+
+    def line(self) -> str:
+        elapsed = time.monotonic() - self.t0
+        fraction = self.done / self.total if self.total else 1.0
+        width = 24
+        bar = "#" * int(width * fraction) + "-" * (width - int(width * fraction))
+        left = "?" if self.done == 0 else _clock(elapsed / self.done * (self.total - self.done))
+        return f"[{bar}] {self.done}/{self.total} runs, {_clock(elapsed)} elapsed, {left} left"
+
+    def advance(self, n: int = 1) -> None:
+        self.done += n
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        # a terminal redraws often; a log file gets a line a second at most
+        if self.done < self.total and now - self._last < (0.1 if self.tty else 1.0):
+            return
+        self._last = now
+        self.stream.write(("\r" + self.line()) if self.tty else self.line() + "\n")
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.enabled and self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+# -- executors ------------------------------------------------------------------------
+def _serial(specs: Sequence[RunSpec], row_fn: RowFn) -> Iterator[dict]:
+    for spec in specs:
+        yield execute(spec, row_fn)
+
+
+def _processes(specs: Sequence[RunSpec], row_fn: RowFn, jobs: int) -> Iterator[dict]:
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        pending = {pool.submit(execute, spec, row_fn) for spec in specs}
+        try:
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for future in done:
+                    yield future.result()
+        finally:
+            for future in pending:
+                future.cancel()
+
+
+def _require_dask() -> None:
+    try:
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        raise CampaignError(DASK_MISSING) from None
+
+
+def dask_client(scheduler: Any):
+    """A dask Client for ``"tcp://HOST:PORT"``, ``"local"`` (a LocalCluster) or a Client.
+
+    Returns ``(client, owned)``; an owned client (and its cluster) is closed by the caller.
+    """
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError:
+        raise CampaignError(DASK_MISSING) from None
+    if isinstance(scheduler, Client):
+        return scheduler, False
+    if scheduler == "local":
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+        return Client(cluster), True
+    if not (isinstance(scheduler, str) and "://" in scheduler):
+        raise CampaignError(f"--scheduler must be tcp://HOST:PORT or 'local', got {scheduler!r}")
+    try:
+        return Client(scheduler, timeout="10s"), True
+    except (OSError, TimeoutError) as exc:
+        raise CampaignError(f"cannot reach the dask scheduler at {scheduler}: {exc}") from None
+
+
+def _dask(specs: Sequence[RunSpec], row_fn: RowFn, scheduler: Any) -> Iterator[dict]:
+    from dask.distributed import as_completed
+
+    client, owned = dask_client(scheduler)
+    try:
+        # pure=False: never let dask merge two tasks; each spec is its own run
+        futures = [client.submit(execute, spec, row_fn, pure=False, key=f"antpath-{i}-{spec.key}")
+                   for i, spec in enumerate(specs)]
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        finally:
+            client.cancel(futures)
+    finally:
+        if owned:
+            cluster = client.cluster
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+
+# -- the campaign ---------------------------------------------------------------------
+@dataclass
+class CampaignSummary:
+    """What :func:`run_campaign` did."""
+
+    path: Path
+    total: int  # distinct specs asked for
+    skipped: int  # already in the CSV (resume)
+    ran: int
+    seconds: float
+    trimmed_bytes: int = 0  # a partial last line cut on resume
+    keys: list[str] = field(default_factory=list, repr=False)
+
+
+def unique(specs: Iterable[RunSpec]) -> list[RunSpec]:
+    """Specs in order with duplicate keys dropped (a run is never done twice)."""
+    seen: set[str] = set()
+    out = []
+    for spec in specs:
+        if spec.key not in seen:
+            seen.add(spec.key)
+            out.append(spec)
+    return out
+
+
+def run_campaign(
+    specs: Iterable[RunSpec],
+    csv_path: str | os.PathLike,
+    *,
+    jobs: int = 1,
+    scheduler: Any = None,
+    resume: bool = False,
+    overwrite: bool = False,
+    progress: bool | None = None,
+    row_fn: RowFn = result_row,
+) -> CampaignSummary:
+    """Run every spec and append one row per run to ``csv_path``.
+
+    Parameters
+    ----------
+    specs : iterable of RunSpec
+        Duplicate keys run once.
+    csv_path : path
+        The CSV; rows are appended as runs finish (in completion order), each flushed
+        and fsynced. Its directory is created.
+    jobs : int
+        Local worker processes; 1 runs in this process.
+    scheduler : str or dask Client, optional
+        ``"tcp://HOST:PORT"`` (a dask.distributed scheduler; workers need antpath
+        installed and the map files at the same paths), ``"local"`` (a LocalCluster) or
+        a Client. Overrides ``jobs``.
+    resume : bool
+        Keep the rows already in the CSV and run only the missing keys.
+    overwrite : bool
+        Replace an existing CSV. Without ``resume`` or ``overwrite`` an existing CSV is
+        an error: results are never destroyed silently.
+    progress : bool, optional
+        Progress bar on stderr; None (default) shows it only when stderr is a terminal.
+    row_fn : callable
+        ``row_fn(spec, result) -> dict`` (a module-level function, so workers can
+        unpickle it); every row must have the columns of the first.
+
+    Returns
+    -------
+    CampaignSummary
+    """
+    path = Path(csv_path)
+    specs = unique(specs)
+    if jobs < 1:
+        raise CampaignError(f"jobs must be >= 1, got {jobs}")
+    if isinstance(scheduler, str):  # a Client object means dask is there
+        _require_dask()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    header, done_keys, trimmed = None, set(), 0
+    if path.exists():
+        if resume:
+            trimmed = trim_partial_line(path)
+            header, done_keys = _existing(path)
+        elif overwrite:
+            path.unlink()
+        else:
+            raise CampaignError(
+                f"{path} already exists; resume it (--resume) or replace it (--overwrite)"
+            )
+    todo = [s for s in specs if s.key not in done_keys]
+    t0 = time.monotonic()
+    bar = Progress(len(todo), enabled=progress)
+    writer = RowWriter(path, header)
+    ran = 0
+    try:
+        if scheduler is not None:
+            rows = _dask(todo, row_fn, scheduler)
+        elif jobs == 1 or len(todo) <= 1:
+            rows = _serial(todo, row_fn)
+        else:
+            rows = _processes(todo, row_fn, jobs)
+        if todo:
+            for row in rows:
+                writer.write(row)
+                ran += 1
+                bar.advance()
+    finally:
+        writer.close()
+        bar.close()
+    return CampaignSummary(path, len(specs), len(specs) - len(todo), ran, time.monotonic() - t0,
+                           trimmed, [s.key for s in specs])
