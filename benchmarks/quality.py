@@ -1,0 +1,68 @@
+"""What each colony preset achieves on a map, over seeds, beside the exact optimum.
+
+A plain script, not a test: it prints a markdown table (the README's "Colony planners"
+table is its output). Per map and preset: the exact optimum, how many seeds reached it,
+the median best length and the worst, the median first iteration that found the run's
+best, the median turns and the median run time.
+
+    python benchmarks/quality.py [--maps demo20,demo30] [--algorithms aco,tiaco,acs,mmas]
+                                 [--seeds 20] [--set backtrack=true ...]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+from pathlib import Path
+
+import antpath
+
+CLASSIC = Path(__file__).resolve().parents[1].parent / "shared" / "benchmarks" / "classic"
+
+
+def parse_value(text: str):
+    lowered = text.lower()
+    if lowered in ("true", "false"):
+        return lowered == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    default_maps = ["demo20", "demo30"]
+    default_maps += [str(CLASSIC / n) for n in ("yonlux_MAP3_20.txt", "yonlux_30x30.txt") if (CLASSIC / n).exists()]
+    parser.add_argument("--maps", default=",".join(default_maps), help="comma-separated maps (files or bundled names)")
+    parser.add_argument("--algorithms", default="aco,tiaco,acs,mmas")
+    parser.add_argument("--seeds", type=int, default=20, help="seeds 0..N-1")
+    parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                        help="a colony parameter for every run, e.g. --set backtrack=true")
+    args = parser.parse_args()
+    overrides = {k: parse_value(v) for k, v in (item.split("=", 1) for item in args.set)}
+
+    print(f"{args.seeds} seeds (0-{args.seeds - 1}), Table 1 budget unless set: {overrides or 'defaults'}\n")
+    print("| map | algorithm | exact optimum | seeds at optimum | median length | worst length "
+          "| median first-best iteration | median turns | median ms |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for map_name in args.maps.split(","):
+        grid = antpath.load_map(map_name)
+        for algorithm in args.algorithms.split(","):
+            runs = [antpath.plan(grid, algorithm=algorithm, seed=s, **overrides) for s in range(args.seeds)]
+            optimum = runs[0].optimal_length
+            found = [r for r in runs if r.found]
+            hits = sum(abs(r.length - optimum) < 1e-9 for r in found)
+            lengths = [r.length for r in found] or [float("nan")]
+            firsts = [r.first_best_iteration for r in found] or [float("nan")]
+            turns = [r.turns for r in found] or [float("nan")]
+            print(f"| {Path(map_name).stem} | {algorithm} | {optimum:.4f} | {hits}/{len(runs)} "
+                  f"| {statistics.median(lengths):.4f} | {max(lengths):.4f} | {statistics.median(firsts):g} "
+                  f"| {statistics.median(turns):g} | {statistics.median(r.seconds for r in runs) * 1e3:.1f} |",
+                  flush=True)
+
+
+if __name__ == "__main__":
+    main()
