@@ -46,9 +46,10 @@ from .rules import (
 
 Cell = tuple[int, int]
 
-#: bytes per cell of the run's edge arrays: tau, weight, eta**beta (float64 x 8) and the
-#: neighbour table (int32 x 8) and step costs (float64 x 8), plus the visited stamps
-BYTES_PER_CELL = 8 * (8 + 8 + 8 + 4 + 8) + 8
+#: peak bytes per cell of a run, walk buffers aside: tau, weight, eta**beta (float64 x 8),
+#: the neighbour table (int32 x 8), step costs (float64 x 8), visited stamps, and the
+#: heuristic's temporaries while it is built (benchmarks/scaling.py measures ~800)
+BYTES_PER_CELL = 850
 #: bytes per walk slot: cell (int32) and move (int8), for every ant
 BYTES_PER_WALK_SLOT = 5
 
