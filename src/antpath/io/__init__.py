@@ -32,9 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import MapNotFound, UnknownFormat
+from ..errors import InvalidParameter, MapNotFound, UnknownFormat
 from ..grid import GridMap
 from . import image, movingai, npy, ros, text
+from ._files import file_status
 from .bundled import bundled_names, bundled_path
 from .movingai import Scenario, load_movingai_map, read_scen, scen_map_path
 
@@ -68,16 +69,22 @@ WRITE_EXTENSIONS = tuple(ext for ext in _WRITERS if ext)
 
 def _resolve(path_or_name: str | os.PathLike) -> tuple[Path, str]:
     """The file to read and the name the map gets (file name, or the bundled name)."""
+    if isinstance(path_or_name, bytes) or not isinstance(path_or_name, (str, os.PathLike)):
+        raise InvalidParameter(
+            f"a map is a file path or a bundled map name (a str or path), got {type(path_or_name).__name__}"
+        )
     path = Path(path_or_name)
-    if path.exists():
+    # file_status: a name too long or a symlink loop is a one-line InvalidMap, not an OSError
+    if file_status(path) is not None:
         return path, path.name
     # a bare name (no folder) that names a bundled map, given as str or Path
     name = os.fspath(path_or_name)
     if isinstance(name, str) and path.parent == Path(".") and name.removesuffix(".txt") in bundled_names():
         name = name.removesuffix(".txt")
         return bundled_path(name), name
+    shown = str(path_or_name) if len(str(path_or_name)) <= 200 else str(path_or_name)[:200] + "..."
     raise MapNotFound(
-        f"map {str(path_or_name)!r} not found: no such file, and not a bundled map "
+        f"map {shown!r} not found: no such file, and not a bundled map "
         f"(bundled maps: {', '.join(bundled_names())}); check the path"
     )
 

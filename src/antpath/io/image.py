@@ -4,37 +4,59 @@ The image is converted to 8-bit grayscale (pillow's ``convert("L")``; colour bec
 luminance, alpha is dropped). A pixel is blocked when its value is below
 ``threshold * 255``; the default 0.5 blocks values 0-127. Row 0 is the top of the image.
 Maps are written as black (0) obstacles on white (255).
+
+Only PNG, PGM/PPM/PBM, BMP and JPEG content is decoded, whatever the extension says:
+pillow would otherwise try every format it knows (EPS even runs Ghostscript). The
+image's declared size is checked against memory before its pixels are decoded.
 """
 
 from __future__ import annotations
 
 import io
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
 from PIL import Image, UnidentifiedImageError
 
-from ..errors import AntpathError, InvalidMap, InvalidParameter, UnknownFormat
+from ..errors import AntpathError, InvalidMap, InvalidParameter, MapTooLarge, UnknownFormat
 from ..grid import GridMap
-from ._files import read_bytes, write_bytes
+from ._files import check_cells, read_bytes, write_bytes
 
 #: extensions read as images
 IMAGE_READ = (".png", ".pgm", ".ppm", ".pbm", ".bmp", ".jpg", ".jpeg")
 #: extensions written as images (JPEG is lossy, so maps are not saved as JPEG)
 IMAGE_WRITE = {".png": "PNG", ".pgm": "PPM", ".bmp": "BMP"}
 DEFAULT_THRESHOLD = 0.5
+#: pillow formats decoded (content is sniffed, so these cover every IMAGE_READ extension)
+DECODED_FORMATS = ("PNG", "PPM", "BMP", "JPEG")
+#: peak bytes per pixel while an image is decoded and thresholded: up to 4 for the decoded
+#: mode (RGBA, I, F), 1 for the gray copy, 1 for the array, 1 for the mask (measured: 3)
+LOAD_BYTES_PER_CELL = 8
 
 
-def read_gray(path: Path) -> np.ndarray:
-    """The image's pixels as a (rows, cols) uint8 array, or an :class:`InvalidMap`."""
+def read_gray(path: Path, bytes_per_cell: float = LOAD_BYTES_PER_CELL) -> np.ndarray:
+    """The image's pixels as a (rows, cols) uint8 array, or an :class:`InvalidMap`.
+
+    ``bytes_per_cell`` is the caller's peak memory per pixel, checked against the
+    image's declared size before its pixels are decoded (:class:`MapTooLarge`).
+    """
     data = read_bytes(path)
     try:
-        with Image.open(io.BytesIO(data)) as image:
-            gray = image.convert("L")
-            pixels = np.asarray(gray, dtype=np.uint8)
+        # pillow's own warnings (decompression bomb, malformed chunks) would break the
+        # CLI's one-line stderr; the size is checked here instead
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            with Image.open(io.BytesIO(data), formats=DECODED_FORMATS) as image:
+                width, height = image.size
+                check_cells(height, width, f"image {path}", bytes_per_cell)
+                gray = image.convert("L")
+                pixels = np.asarray(gray, dtype=np.uint8)
     except AntpathError:
         raise
+    except Image.DecompressionBombError as exc:
+        raise MapTooLarge(f"image {path} is too large to decode: {exc} Use a smaller map") from None
     except UnidentifiedImageError:
         raise InvalidMap(
             f"cannot read image {path}: pillow does not recognise its content as an image; "

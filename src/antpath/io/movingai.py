@@ -25,6 +25,7 @@ Examples
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import NamedTuple
 
@@ -32,7 +33,12 @@ import numpy as np
 
 from ..errors import InvalidMap, MapNotFound
 from ..grid import GridMap
-from ._files import read_text, write_text
+from ._files import check_cells, file_status, read_text, write_text
+
+#: peak bytes the .map reader holds per cell (text, row list, joined bytes, mask; measured)
+LOAD_BYTES_PER_CELL = 16
+#: peak bytes per byte of a .map or .scen file while it is parsed
+LOAD_EXPANSION = 16
 
 #: characters a unit can stand on; everything else is an obstacle
 PASSABLE = ".GS"
@@ -71,8 +77,11 @@ def parse_movingai(text: str, path: Path) -> np.ndarray:
     for number in (2, 3):
         parts = header[number - 1].split()
         key = parts[0].lower() if parts else ""
-        if len(parts) != 2 or key not in ("height", "width") or key in size or not parts[1].isdigit() \
-                or int(parts[1]) == 0:
+        # ASCII digits only: str.isdigit() also accepts '²', which int() refuses; at most 18
+        # digits, so int() never meets Python's 4300-digit limit (the size check follows)
+        value = parts[1] if len(parts) == 2 else ""
+        if len(parts) != 2 or key not in ("height", "width") or key in size \
+                or not (value.isascii() and value.isdigit() and len(value) <= 18) or int(value) == 0:
             raise InvalidMap(
                 f"{path} line {number}: expected 'height H' or 'width W' with a positive integer, "
                 f"got {header[number - 1].strip()!r}; {_HEADER_HELP}"
@@ -81,6 +90,8 @@ def parse_movingai(text: str, path: Path) -> np.ndarray:
     if header[3].strip().lower() != "map":
         raise InvalidMap(f"{path} line 4: expected 'map', got {header[3].strip()!r}; the grid rows follow a 'map' line")
     height, width = size["height"], size["width"]
+    # a header asking for billions of cells is refused before the rows are looked at
+    check_cells(height, width, str(path), LOAD_BYTES_PER_CELL)
     body = lines[4:]
     # trailing blank lines are harmless; anything else past the last row is not
     while body and not body[-1].strip():
@@ -111,7 +122,7 @@ def parse_movingai(text: str, path: Path) -> np.ndarray:
 def load_movingai_map(path: str | Path) -> GridMap:
     """Read a MovingAI ``.map`` file."""
     path = Path(path)
-    blocked = parse_movingai(read_text(path, "a MovingAI .map file"), path)
+    blocked = parse_movingai(read_text(path, "a MovingAI .map file", LOAD_EXPANSION), path)
     return GridMap(blocked, name=path.name)
 
 
@@ -147,6 +158,17 @@ def parse_scen_line(line: str, source: str = "<scen>", number: int = 1) -> Scena
             f"{source} line {number}: bucket, sizes and coordinates must be integers and the optimum a number, "
             f"got {' '.join(fields)!r}"
         ) from None
+    where = f"{source} line {number}"
+    if width <= 0 or height <= 0:
+        raise InvalidMap(f"{where}: map size {width}x{height} must be positive (width then height)")
+    for what, x, y in (("start", sx, sy), ("goal", gx, gy)):
+        if not (0 <= x < width and 0 <= y < height):
+            raise InvalidMap(
+                f"{where}: {what} x={x}, y={y} lies outside the {width}x{height} map "
+                f"(x is the column 0-{width - 1}, y the row 0-{height - 1})"
+            )
+    if not (math.isfinite(optimal) and optimal >= 0):
+        raise InvalidMap(f"{where}: the optimum must be a finite length >= 0, got {fields[8]!r}")
     return Scenario(bucket, fields[1], width, height, (sy, sx), (gy, gx), optimal, _decimals(fields[8]))
 
 
@@ -154,7 +176,7 @@ def read_scen(path: str | Path) -> list[Scenario]:
     """All scenarios of a ``.scen`` file, in file order."""
     path = Path(path)
     scenarios = []
-    for number, line in enumerate(read_text(path, "a MovingAI .scen file").splitlines(), start=1):
+    for number, line in enumerate(read_text(path, "a MovingAI .scen file", LOAD_EXPANSION).splitlines(), start=1):
         if not line.strip():
             continue
         if not scenarios and line.split()[0].lower() == "version":
@@ -173,7 +195,8 @@ def scen_map_path(scen_path: str | Path, scenario: Scenario) -> Path:
     folder = Path(scen_path).resolve().parent
     candidates = [folder / scenario.map_name, folder / Path(scenario.map_name).name]
     for candidate in candidates:
-        if candidate.is_file():
+        status = file_status(candidate)  # a name too long is an InvalidMap, not an OSError
+        if status is not None and candidate.is_file():
             return candidate
     tried = ", ".join(dict.fromkeys(str(c) for c in candidates))
     raise MapNotFound(f"map {scenario.map_name!r} of {scen_path} not found (tried {tried}); put the .map beside the .scen")

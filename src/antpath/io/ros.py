@@ -35,7 +35,7 @@ import yaml
 
 from ..errors import InvalidMap
 from ..grid import GridMap
-from ._files import read_text, write_bytes, write_text
+from ._files import file_status, read_text, write_bytes, write_text
 from .image import encode_image, read_gray
 
 MODES = ("trinary", "scale", "raw")
@@ -43,6 +43,25 @@ DEFAULT_OCCUPIED_THRESH = 0.65
 DEFAULT_FREE_THRESH = 0.196
 #: pixel values ``map_saver`` writes for free and occupied cells
 FREE_PIXEL, OCCUPIED_PIXEL = 254, 0
+#: peak bytes per pixel while a ROS map is read: the image, and float64 occupancies and
+#: masks in :func:`classify` (measured: 21)
+LOAD_BYTES_PER_CELL = 32
+
+
+def _finite(value: object) -> float | None:
+    """``value`` as a finite float, or None (bools, strings, NaN, inf and ints beyond float)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    try:
+        number = float(value)  # an int of 400 digits overflows here, not in math.isfinite
+    except OverflowError:
+        return None
+    return number if math.isfinite(number) else None
+
+
+def _shown(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:60] + "..."
 
 
 def _number(info: dict, key: str, path: Path, default: float | None = None) -> float:
@@ -50,10 +69,10 @@ def _number(info: dict, key: str, path: Path, default: float | None = None) -> f
         if default is None:
             raise InvalidMap(f"{path} has no '{key}' key; a ROS map YAML needs 'image' and 'resolution'")
         return default
-    value = info[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InvalidMap(f"{path}: '{key}' must be a number, got {value!r}")
-    return float(value)
+    number = _finite(info[key])
+    if number is None:
+        raise InvalidMap(f"{path}: '{key}' must be a number (finite, as a float), got {_shown(info[key])}")
+    return number
 
 
 def read_ros_yaml(path: Path) -> dict:
@@ -61,6 +80,8 @@ def read_ros_yaml(path: Path) -> dict:
     text = read_text(path, "a ROS map YAML file")
     try:
         info = yaml.safe_load(text)
+    except RecursionError:  # PyYAML composes nested collections recursively
+        raise InvalidMap(f"{path}: the YAML nests too deeply; a ROS map YAML is a flat list of keys") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" line {mark.line + 1}" if mark is not None else ""
@@ -74,7 +95,7 @@ def read_ros_yaml(path: Path) -> dict:
         raise InvalidMap(f"{path} has no 'image' key; add 'image: <file>' naming the map image")
     image = info["image"]
     if not isinstance(image, str) or not image.strip():
-        raise InvalidMap(f"{path}: 'image' must be a file name, got {image!r}")
+        raise InvalidMap(f"{path}: 'image' must be a file name, got {_shown(image)}")
     resolution = _number(info, "resolution", path)
     if resolution <= 0:
         raise InvalidMap(f"{path}: 'resolution' must be positive metres per cell, got {resolution}")
@@ -82,12 +103,12 @@ def read_ros_yaml(path: Path) -> dict:
     if (
         not isinstance(origin, (list, tuple))
         or len(origin) not in (2, 3)
-        or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in origin)
+        or not all(_finite(v) is not None for v in origin)
     ):
-        raise InvalidMap(f"{path}: 'origin' must be [x, y, yaw] in metres, got {origin!r}")
+        raise InvalidMap(f"{path}: 'origin' must be [x, y, yaw] in metres, got {_shown(origin)}")
     negate = info.get("negate", 0)
     if negate not in (0, 1):  # True/False compare equal to 1/0
-        raise InvalidMap(f"{path}: 'negate' must be 0 or 1, got {negate!r}")
+        raise InvalidMap(f"{path}: 'negate' must be 0 or 1, got {_shown(negate)}")
     occupied = _number(info, "occupied_thresh", path, DEFAULT_OCCUPIED_THRESH)
     free = _number(info, "free_thresh", path, DEFAULT_FREE_THRESH)
     if not 0.0 <= free < occupied <= 1.0:
@@ -97,14 +118,15 @@ def read_ros_yaml(path: Path) -> dict:
         )
     mode = info.get("mode", "trinary")
     if mode not in MODES:
-        raise InvalidMap(f"{path}: unknown mode {mode!r}; use one of {', '.join(MODES)}")
+        raise InvalidMap(f"{path}: unknown mode {_shown(mode)}; use one of {', '.join(MODES)}")
     image_path = Path(image)
     if not image_path.is_absolute():
         # relative to the YAML, never to the current directory
         image_path = path.resolve().parent / image_path
-    if not image_path.is_file():
+    status = file_status(image_path)  # a name too long is an InvalidMap, not an OSError
+    if status is None or not image_path.is_file():
         raise InvalidMap(
-            f"{path}: image {image!r} not found (looked for {image_path}); "
+            f"{path}: image {_shown(image)} not found (looked for {str(image_path)[:200]}); "
             "'image' is relative to the YAML file's folder"
         )
     return dict(
@@ -131,7 +153,7 @@ def classify(pixels: np.ndarray, *, negate: bool, occupied_thresh: float, free_t
 
 def load_ros(path: Path, unknown_as_free: bool = False) -> GridMap:
     info = read_ros_yaml(path)
-    pixels = read_gray(info["image"])
+    pixels = read_gray(info["image"], LOAD_BYTES_PER_CELL)
     occupied, unknown = classify(
         pixels, negate=info["negate"], occupied_thresh=info["occupied_thresh"],
         free_thresh=info["free_thresh"], mode=info["mode"],

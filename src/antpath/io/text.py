@@ -30,6 +30,9 @@ _SEPARATORS = re.compile(r"[\s,;]+")
 # ``G = [``, ``map=[[`` ...: a MATLAB (or Python) assignment in front of the matrix
 _ASSIGNMENT = re.compile(r"^[A-Za-z_]\w*\s*=\s*")
 _COMMENT = re.compile(r"[#%].*$")
+#: peak bytes per byte of file while a text map is parsed (tokens, rows; measured: 10,
+#: more when the cells are written 0.0 / 1.0)
+LOAD_EXPANSION = 32
 
 
 def _rows(text: str) -> list[tuple[int, list[str]]]:
@@ -92,7 +95,7 @@ def parse_text(text: str, source: str = "<text>") -> np.ndarray:
 
 def load_text(path: Path) -> GridMap:
     """Read a 0/1 text or CSV map."""
-    blocked = parse_text(read_text(path, "a 0/1 text map"), str(path))
+    blocked = parse_text(read_text(path, "a 0/1 text map", LOAD_EXPANSION), str(path))
     return GridMap(blocked, name=path.name)
 
 
