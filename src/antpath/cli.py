@@ -40,6 +40,7 @@ from .grid import GridMap
 from .io import load_map
 from .planner import algorithm_names, colony_presets, plan
 from .result import PlanResult
+from .cli_reproduce import add_reproduce_parser
 
 PROG = "antpath"
 EXIT_INTERRUPTED = 130
@@ -301,6 +302,7 @@ def run_plan(args: argparse.Namespace) -> int:
 #: subcommand name -> function adding its sub-parser (later: reproduce, bench)
 SUBCOMMANDS: dict[str, Callable[[Any], None]] = {
     "plan": add_plan_parser,
+    "reproduce": add_reproduce_parser,
 }
 
 
