@@ -41,6 +41,7 @@ from .io import load_map
 from .planner import algorithm_names, colony_presets, plan
 from .result import PlanResult
 from .cli_reproduce import add_reproduce_parser
+from .cli_bench import add_bench_parser
 
 PROG = "antpath"
 EXIT_INTERRUPTED = 130
@@ -303,6 +304,7 @@ def run_plan(args: argparse.Namespace) -> int:
 SUBCOMMANDS: dict[str, Callable[[Any], None]] = {
     "plan": add_plan_parser,
     "reproduce": add_reproduce_parser,
+    "bench": add_bench_parser,
 }
 
 
