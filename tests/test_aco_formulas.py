@@ -9,6 +9,7 @@ import pytest
 
 from antpath.aco import kernel, reference
 from antpath.aco.colony import seed_state
+from antpath.aco.pheromone import Pheromone
 from antpath.aco.heuristic import (
     GOAL_DISTANCE_FLOOR,
     PHI_AT_GOAL,
@@ -98,7 +99,7 @@ def empirical_step(moves, weight, cell, visited, q0, draws=20000, seed=3):
     counts = np.zeros(8)
     for _ in range(draws):
         twin = reference.XorShift64Star(int(rng[0]))
-        counts[reference.ant_step(moves, weight, cell, visited, twin, q0)] += 1
+        counts[reference.ant_step(moves, lambda c, d: weight[c][d], cell, visited, twin, q0)] += 1
         rng[0] = np.uint64(twin.state)
     return counts / draws
 
@@ -218,12 +219,10 @@ def test_deposit_amounts_equal_formulas_8_and_9():
 
 
 def test_pheromone_never_goes_below_its_floor():
-    tau = np.full((4, 8), 1e-3)
     cells = np.array([[0, 1, 2, 3]], np.int32)
     moves = np.array([[2, 2, 2, 0]], np.int8)
-    kernel.deposit(tau, cells, moves, np.array([4]), np.array([0]), np.array([-5.0]))
-    assert tau.min() < 0
-    weight = np.empty_like(tau)
-    kernel.settle(tau, 0.5, 1e-6, math.inf, np.ones_like(tau), 1.0, weight)
-    assert tau.min() == 1e-6
-    assert (weight > 0).all()
+    pheromone = Pheromone(4, 1, 1e-3)
+    pheromone.deposit(cells, moves, np.array([4]), np.array([0]), np.array([-5.0]))
+    assert pheromone.tau.min() < 0
+    pheromone.settle(0.5, 1e-6)
+    assert pheromone.current().min() == 1e-6

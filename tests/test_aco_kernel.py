@@ -19,6 +19,7 @@ from antpath.aco.rules import (
     Walks,
 )
 from antpath.aco.heuristic import edge_heuristic
+from antpath.aco.pheromone import Pheromone
 from antpath.grid import GridMap
 
 
@@ -53,6 +54,18 @@ def test_generator_matches_reference_stream():
 STATUS = {kernel.ARRIVED: "arrived", kernel.DEADLOCKED: "deadlocked", kernel.TOO_LONG: "too_long"}
 
 
+def walk(moves, tau, eta_beta, alpha, start, goal, ants, max_steps, state, buffers,
+         q0=0.0, backtrack=False, local_xi=0.0, local_tau0=0.0):
+    """The kernel's walks with every cell's pheromone current (no settle pending)."""
+    epoch = np.zeros(tau.shape[0], np.int64)
+    settles = np.zeros((1, 3))
+    return kernel.construct_walks(
+        moves, tau, eta_beta, alpha, epoch, settles, 0, start, goal, ants, max_steps, q0, backtrack,
+        local_xi, local_tau0, state, buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"],
+        buffers["path_len"], buffers["n_straight"], buffers["n_diagonal"], buffers["status"], buffers["retreats"],
+    )
+
+
 @settings(max_examples=40, deadline=None)
 @given(
     map_seed=st.integers(0, 10_000),
@@ -69,23 +82,17 @@ def test_kernel_walks_equal_reference_walks(map_seed, rng_seed, q0, local_xi, al
     rng = np.random.default_rng(map_seed)
     tau = rng.uniform(0.1, 3.0, (grid.n_cells, 8))
     eta_beta = rng.uniform(0.0, 2.0, (grid.n_cells, 8))
-    weight = np.empty_like(tau)
-    kernel.refresh_weights(tau, eta_beta, alpha, weight)
-    ref_tau, ref_weight = tau.tolist(), weight.tolist()
+    ref_tau = tau.tolist()
     ants = 6
     buffers = walk_buffers(ants, max_steps, grid.n_cells)
     state = seed_state(rng_seed)
     twin = reference.XorShift64Star(int(state[0]))
-    kernel.construct_walks(
-        moves, weight, 0, grid.n_cells - 1, ants, max_steps, q0, backtrack, local_xi, 1.5, tau, eta_beta,
-        alpha, state, buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"], buffers["path_len"],
-        buffers["n_straight"], buffers["n_diagonal"], buffers["status"], buffers["retreats"],
-    )
+    walk(moves, tau, eta_beta, alpha, 0, grid.n_cells - 1, ants, max_steps, state, buffers,
+         q0=q0, backtrack=backtrack, local_xi=local_xi, local_tau0=1.5)
     for k in range(ants):
         cells, taken, status = reference.ant_walk(
-            moves.tolist(), ref_weight, 0, grid.n_cells - 1, max_steps, twin,
-            q0=q0, local_xi=local_xi, local_tau0=1.5, tau=ref_tau, eta_beta=eta_beta.tolist(), alpha=alpha,
-            backtrack=backtrack,
+            moves.tolist(), ref_tau, eta_beta.tolist(), alpha, 0, grid.n_cells - 1, max_steps, twin,
+            q0=q0, local_xi=local_xi, local_tau0=1.5, backtrack=backtrack,
         )
         n = int(buffers["path_len"][k])
         assert buffers["path_cells"][k, :n].tolist() == cells
@@ -96,13 +103,30 @@ def test_kernel_walks_equal_reference_walks(map_seed, rng_seed, q0, local_xi, al
     np.testing.assert_allclose(tau, np.array(ref_tau), rtol=1e-12)
 
 
-def test_refresh_weights_is_tau_alpha_eta_beta():
-    rng = np.random.default_rng(0)
-    tau, eta_beta = rng.uniform(0.1, 5, (30, 8)), rng.uniform(0, 3, (30, 8))
-    weight = np.empty_like(tau)
-    for alpha in (1.0, 0.5, 2.0):
-        kernel.refresh_weights(tau, eta_beta, alpha, weight)
-        np.testing.assert_allclose(weight, tau**alpha * eta_beta, rtol=1e-12)
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), iterations=st.integers(1, 12), mmas_like=st.booleans())
+def test_lazy_settles_equal_eager_sweeps(seed, iterations, mmas_like):
+    """Cells that catch up late hold exactly what sweeping every edge each iteration gives."""
+    rng = np.random.default_rng(seed)
+    n_cells = 10
+    lazy = Pheromone(n_cells, iterations, 2.0)
+    eager = {(i, d): 2.0 for i in range(n_cells) for d in range(8)}
+    for _ in range(iterations):
+        # deposit on a random walk over a few cells, then settle
+        k = int(rng.integers(2, n_cells))
+        walk_cells = rng.choice(n_cells, size=k, replace=False).astype(np.int32)
+        walk_moves = rng.integers(0, 8, size=k).astype(np.int8)
+        amount = float(rng.uniform(-1, 3))
+        lazy.deposit_walk(walk_cells, walk_moves, k, amount)
+        for s in range(k - 1):
+            eager[(int(walk_cells[s]), int(walk_moves[s]))] += amount
+        keep = float(rng.uniform(0.05, 1.0))
+        floor = float(rng.uniform(0.0, 0.5))
+        ceiling = float(rng.uniform(2.0, 6.0)) if mmas_like else math.inf
+        lazy.settle(keep, floor, ceiling)
+        eager = reference.lazy_settles(eager, [(keep, floor, ceiling)])
+    got = lazy.current()
+    assert max(abs(got[i, d] - t) for (i, d), t in eager.items()) == 0.0
 
 
 def _walks_on_grid(seed: int):
@@ -111,15 +135,10 @@ def _walks_on_grid(seed: int):
     moves = grid.neighbours().cells
     tau = np.ones((grid.n_cells, 8))
     # a goal-seeking weight, so most ants arrive
-    weight = edge_heuristic(moves, grid.width, grid.n_cells - 1) ** 3
+    eta_beta = edge_heuristic(moves, grid.width, grid.n_cells - 1) ** 3
     ants = 8
     buffers = walk_buffers(ants, grid.n_cells, grid.n_cells)
-    kernel.construct_walks(
-        moves, weight, 0, grid.n_cells - 1, ants, grid.n_cells, 0.0, False, 0.0, 0.0, tau, tau, 1.0,
-        seed_state(seed), buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"],
-        buffers["path_len"], buffers["n_straight"], buffers["n_diagonal"], buffers["status"],
-        buffers["retreats"],
-    )
+    walk(moves, tau, eta_beta, 1.0, 0, grid.n_cells - 1, ants, grid.n_cells, seed_state(seed), buffers)
     arrived = np.flatnonzero(buffers["status"] == kernel.ARRIVED)
     lengths = np.full(ants, np.inf)
     lengths[arrived] = buffers["n_straight"][arrived] + buffers["n_diagonal"][arrived] * math.sqrt(2)
@@ -133,9 +152,11 @@ def _walks_on_grid(seed: int):
 
 
 def apply(rule, tau, walks, best, rho, n=1, worse=False):
-    """A deposit rule followed by the loop's settle sweep, as the colony runs them."""
-    keep, floor, ceiling = rule.update(tau, walks, best, rho, n, worse)
-    kernel.settle(tau, keep, floor, ceiling, np.ones_like(tau), 1.0, np.empty_like(tau))
+    """A deposit rule and its settle, as the colony runs them; ``tau`` gets the result."""
+    pheromone = Pheromone(tau.shape[0], 1, 0.0)
+    pheromone.tau[:] = tau
+    rule.update(pheromone, walks, best, rho, n, worse)
+    tau[:] = pheromone.current()
 
 
 def _as_dict(tau: np.ndarray) -> dict:
@@ -189,3 +210,17 @@ def test_acs_global_update_touches_only_the_best_walk():
     assert max(abs(got[e] - expected[e]) for e in expected) < 1e-12
     changed = {e for e in got if got[e] != 0.5}
     assert changed == set(reference.edges(*paths[k_best]))
+
+
+@pytest.mark.parametrize("distance", ["goal", "step"])
+@pytest.mark.parametrize("directional", [False, True])
+@pytest.mark.parametrize("reading", ["interior", "deviation"])
+def test_compiled_heuristic_equals_the_numpy_heuristic(distance, directional, reading):
+    grid = random_grid(5, size=12, density=0.2)
+    moves = grid.neighbours().cells
+    goal = grid.index((7, 9))
+    out = np.empty((grid.n_cells, 8))
+    kernel.fill_eta_beta(moves, grid.width, goal, 7.0, distance == "goal", directional, reading == "deviation", out)
+    eta = edge_heuristic(moves, grid.width, goal, distance=distance, directional=directional,
+                         direction_reading=reading)
+    np.testing.assert_allclose(out, eta**7.0, rtol=1e-12, atol=0)

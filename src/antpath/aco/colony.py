@@ -1,7 +1,7 @@
 """The one colony loop every preset shares: construct -> evaporate -> deposit -> record.
 
 :func:`run_colony` validates once, allocates every buffer once, then per iteration
-refreshes the edge weights tau**alpha * eta**beta, lets the kernel walk all ants,
+lets the kernel walk all ants (reading tau**alpha * eta**beta as they go),
 asks the evaporation schedule for rho and the deposit rule for the pheromone update,
 and records the iteration's statistics.
 
@@ -32,7 +32,7 @@ from ..metrics import count_turns, path_length
 from ..result import PlanResult
 from . import kernel
 from .config import ColonyConfig
-from .heuristic import edge_heuristic
+from .pheromone import Pheromone
 from .rules import (
     ACSDeposit,
     AdaptiveEvaporation,
@@ -46,9 +46,9 @@ from .rules import (
 
 Cell = tuple[int, int]
 
-#: peak bytes per cell of a run, walk buffers aside: tau, weight, eta**beta (float64 x 8),
-#: the neighbour table (int32 x 8), step costs (float64 x 8), visited stamps, and the
-#: heuristic's temporaries while it is built (benchmarks/scaling.py measures ~800)
+#: peak bytes per cell of a run, walk buffers aside: tau and eta**beta (float64 x 8), the
+#: neighbour table (int32 x 8), step costs (float64 x 8), visited stamps and epochs, and
+#: the heuristic's temporaries while it is built (benchmarks/scaling.py measures them)
 BYTES_PER_CELL = 850
 #: bytes per walk slot: cell (int32) and move (int8), for every ant
 BYTES_PER_WALK_SLOT = 5
@@ -62,26 +62,11 @@ def ensure_compiled() -> float:
     if _compiled:
         return 0.0
     t0 = time.perf_counter()
-    moves = np.array([[-1, -1, 1, -1, -1, -1, -1, -1], [-1] * 6 + [0, -1]], dtype=np.int32)
-    tau = np.ones((2, 8))
-    eta_beta = np.ones((2, 8))
-    weight = np.empty((2, 8))
-    kernel.refresh_weights(tau, eta_beta, 1.0, weight)
-    kernel.refresh_weights(tau, eta_beta, 2.0, weight)
-    cells = np.zeros((1, 3), dtype=np.int32)
-    mv = np.zeros((1, 3), dtype=np.int8)
-    n = np.zeros(1, dtype=np.int64)
-    ns, nd, st = np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros(1, np.int8)
-    rng = np.array([1], dtype=np.uint64)
-    visited = np.zeros(2, dtype=np.int64)
-    # the neighbour table is always read-only, which numba compiles as its own type
-    kernel.construct_walks(_readonly(moves), weight, 0, 1, 1, 2, 0.5, True, 0.1, 1.0, tau, eta_beta, 1.0,
-                           rng, visited, 0, cells, mv, n, ns, nd, st, ns.copy())
-    kernel.deposit(tau, cells, mv, n, np.zeros(1, np.int64), np.ones(1))
-    kernel.deposit_one(tau, cells[0], mv[0], 2, 1.0)
-    kernel.evaporate_walk(tau, cells[0], mv[0], 2, 0.5)
-    kernel.settle(tau, 0.5, 0.1, 10.0, eta_beta, 1.0, weight)
-    kernel.settle(tau, 0.5, 0.1, 10.0, eta_beta, 2.0, weight)
+    grid = GridMap(np.zeros((1, 2), dtype=bool))
+    preset = ColonyConfig(ants=1, iterations=2, backtrack=True, q0=0.5, local_xi=0.1)
+    for alpha in (1.0, 2.0):  # the walk has an alpha == 1 fast path: compile both types alike
+        for deposit in ("all", "acs"):
+            _run(grid, (0, 0), (0, 1), preset.with_overrides(alpha=alpha, deposit=deposit), 1, {})
     _compiled = True
     return time.perf_counter() - t0
 
@@ -150,15 +135,14 @@ def initial_pheromone(config: ColonyConfig, n_free: int, start: Cell, goal: Cell
     return config.q / (max(n_free, 1) * estimate)
 
 
-def _already_there(grid, start, config, seed, compile_seconds, seconds) -> PlanResult:
+def _already_there(grid, start, config, seed, seconds) -> PlanResult:
     """start == goal: every ant stands on the goal; no walk, no update (Q / 0 is undefined)."""
     n = config.iterations
     history = {"best": [0.0] * n, "best_so_far": [0.0] * n, "mean": [0.0] * n, "rho": [config.rho] * n,
                "arrived": [config.ants] * n, "deadlocked": [0] * n, "steps": [0] * n,
                "retreats": [0] * n}
     return PlanResult(config.label, True, [start], 0.0, 0, seconds, seed=seed, resolution=grid.resolution,
-                      parameters=config.to_dict(), history=history, first_best_iteration=1,
-                      compile_seconds=compile_seconds)
+                      parameters=config.to_dict(), history=history, first_best_iteration=1)
 
 
 def run_colony(
@@ -181,9 +165,14 @@ def run_colony(
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InvalidParameter(f"seed must be a non-negative whole number, got {seed!r}")
     seed = int(seed)
-    rule = rule or {}
     compile_seconds = ensure_compiled()
+    result = _run(grid, start, goal, config, seed, rule or {})
+    result.compile_seconds = compile_seconds
+    return result
 
+
+def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict) -> PlanResult:
+    """The colony loop proper (arguments already validated)."""
     t0 = time.perf_counter()
     table = grid.neighbours(rule.get("connectivity", 8), rule.get("corner_cutting", False))
     moves = table.cells
@@ -193,17 +182,13 @@ def run_colony(
     check_memory(n_cells, config.ants, max_steps)
     s, g = grid.index(start), grid.index(goal)
     if s == g:
-        return _already_there(grid, start, config, seed, compile_seconds, time.perf_counter() - t0)
+        return _already_there(grid, start, config, seed, time.perf_counter() - t0)
 
-    eta = edge_heuristic(
-        moves, grid.width, g,
-        distance=config.distance, directional=config.directional,
-        direction_reading=config.direction_reading,
-    )
-    eta_beta = eta**config.beta
+    eta_beta = np.empty((n_cells, 8))
+    kernel.fill_eta_beta(moves, grid.width, g, config.beta, config.distance == "goal", config.directional,
+                         config.direction_reading == "deviation", eta_beta)
     tau0 = initial_pheromone(config, n_free, start, goal)
-    tau = np.full((n_cells, 8), tau0)
-    weight = np.empty((n_cells, 8))
+    tau = Pheromone(n_cells, config.iterations, tau0)
     local_tau0 = tau0 if config.local_xi > 0 else 0.0
 
     ants, iterations = config.ants, config.iterations
@@ -231,11 +216,10 @@ def run_colony(
     first_best = None
     stagnant = 0
     lengths = np.empty(ants)
-    kernel.refresh_weights(tau, eta_beta, config.alpha, weight)
     for n in range(1, iterations + 1):
         stamp = kernel.construct_walks(
-            moves, weight, s, g, ants, max_steps, config.q0, config.backtrack,
-            config.local_xi, local_tau0, tau, eta_beta, config.alpha,
+            moves, tau.tau, eta_beta, config.alpha, tau.epoch, tau.settles, tau.now,
+            s, g, ants, max_steps, config.q0, config.backtrack, config.local_xi, local_tau0,
             rng_state, visited, stamp,
             path_cells, path_moves, path_len, n_straight, n_diagonal, status, retreats,
         )
@@ -260,9 +244,7 @@ def run_colony(
         worse = len(arrived) > 0 and iteration_best > best_length
         rho = schedule.rho(n, stagnant, worse)
         walks = Walks(path_cells, path_moves, path_len, lengths, arrived)
-        keep, floor, ceiling = deposit_rule.update(tau, walks, best, rho, n, worse)
-        # evaporation, bounds and next iteration's weights in one sweep over the edges
-        kernel.settle(tau, keep, floor, ceiling, eta_beta, config.alpha, weight)
+        deposit_rule.update(tau, walks, best, rho, n, worse)
 
         i = n - 1
         history["best"][i] = iteration_best
@@ -299,7 +281,6 @@ def run_colony(
         parameters=config.to_dict(),
         history=result_history,
         first_best_iteration=first_best,
-        compile_seconds=compile_seconds,
     )
-    result.pheromone = tau
+    result.pheromone = tau.current()
     return result

@@ -4,6 +4,15 @@ Every function here takes a few flat arrays (the neighbour table ``moves``, the
 pheromone ``tau`` and the heuristic ``eta_beta`` on directed edges, shape (cells, 8)),
 works in place on buffers the caller allocated once per run, and never validates,
 prints or allocates. Validation happens once, in :mod:`antpath.aco.colony`.
+
+Evaporation is lazy. Each iteration ends with a *settle*, tau <- clip(keep * tau, floor,
+ceiling) on every edge; instead of sweeping the whole map, the loop appends
+(keep, floor, ceiling) to ``settles`` and advances ``now``, and a cell's eight edges
+catch up on the settles they missed (``epoch[cell] + 1 .. now``) the first time an ant
+or a deposit touches the cell. The result is the same pheromone, bit for bit, as an
+eager sweep, but an iteration costs what its ants walk, not the size of the map.
+Weights tau**alpha * eta**beta are formed as the ant looks at a cell; ``eta**beta`` is
+fixed for a run and computed once.
 :mod:`antpath.aco.reference` holds the same steps in plain Python; the tests hold the
 two equal.
 
@@ -26,6 +35,8 @@ import math
 
 import numpy as np
 from numba import njit
+
+from .heuristic import GOAL_DISTANCE_FLOOR, PHI_AT_GOAL, THETA_FLOOR_DEG
 
 SQRT2 = math.sqrt(2.0)
 
@@ -53,33 +64,43 @@ def next_uniform(rng_state):
     return float((x * _MULT) >> _M11) * _INV53
 
 
+@njit(cache=True, inline="always")
+def catch_up(tau, epoch, settles, now, cell):
+    """Apply to ``cell``'s edges the settles it missed, so its pheromone is current."""
+    for m in range(epoch[cell] + 1, now + 1):
+        keep = settles[m, 0]
+        floor = settles[m, 1]
+        ceiling = settles[m, 2]
+        for d in range(8):
+            t = keep * tau[cell, d]
+            if t < floor:
+                t = floor
+            elif t > ceiling:
+                t = ceiling
+            tau[cell, d] = t
+    epoch[cell] = now
+
+
 @njit(cache=True)
-def refresh_weights(tau, eta_beta, alpha, weight):
-    """weight = tau**alpha * eta**beta on every directed edge (once per iteration)."""
-    n, k = tau.shape
-    if alpha == 1.0:
-        for i in range(n):
-            for d in range(k):
-                weight[i, d] = tau[i, d] * eta_beta[i, d]
-    else:
-        for i in range(n):
-            for d in range(k):
-                weight[i, d] = tau[i, d] ** alpha * eta_beta[i, d]
+def catch_up_all(tau, epoch, settles, now):
+    """Bring every cell up to date (for the final pheromone a report draws)."""
+    for cell in range(tau.shape[0]):
+        catch_up(tau, epoch, settles, now, cell)
 
 
 @njit(cache=True)
 def construct_walks(
-    moves, weight, start, goal, n_ants, max_steps, q0, backtrack,
-    local_xi, local_tau0, tau, eta_beta, alpha,
+    moves, tau, eta_beta, alpha, epoch, settles, now,
+    start, goal, n_ants, max_steps, q0, backtrack, local_xi, local_tau0,
     rng_state, visited, stamp,
     path_cells, path_moves, path_len, n_straight, n_diagonal, status, retreats,
 ):
     """Walk ``n_ants`` ants from start, each avoiding the cells it has visited (taboo list).
 
-    Transition: with probability ``q0`` the move of largest weight (ACS's
-    pseudo-random-proportional rule), else a move drawn with probability proportional
-    to its weight (formula 1). With ``local_xi > 0`` each traversed edge gets ACS's
-    local update ``tau <- (1 - xi) tau + xi tau0`` and its weight is refreshed at once.
+    Transition: with probability ``q0`` the move of largest weight tau**alpha * eta**beta
+    (ACS's pseudo-random-proportional rule), else a move drawn with probability
+    proportional to its weight (formula 1). With ``local_xi > 0`` each traversed edge
+    gets ACS's local update ``tau <- (1 - xi) tau + xi tau0`` at once.
 
     A deadlocked ant (no unvisited free neighbour) stops, as the paper has it, unless
     ``backtrack``: then it steps back along its own walk, the dead cell staying taboo,
@@ -90,6 +111,7 @@ def construct_walks(
     needs clearing. Returns the next free stamp. Ant ``k``'s walk is
     ``path_cells[k, :path_len[k]]`` (cells) and ``path_moves[k, :path_len[k] - 1]``.
     """
+    weight = np.empty(8)  # once per call, reused by every step
     for k in range(n_ants):
         stamp += 1
         cell = start
@@ -107,6 +129,8 @@ def construct_walks(
             if length > max_steps:
                 state = TOO_LONG
                 break
+            if epoch[cell] != now:
+                catch_up(tau, epoch, settles, now, cell)
             total = 0.0
             n_allowed = 0
             best_w = -1.0
@@ -114,12 +138,18 @@ def construct_walks(
             for d in range(8):
                 j = moves[cell, d]
                 if j >= 0 and visited[j] != stamp:
-                    w = weight[cell, d]
+                    if alpha == 1.0:
+                        w = tau[cell, d] * eta_beta[cell, d]
+                    else:
+                        w = tau[cell, d] ** alpha * eta_beta[cell, d]
+                    weight[d] = w
                     total += w
                     n_allowed += 1
                     if w > best_w:
                         best_w = w
                         best_d = d
+                else:
+                    weight[d] = -1.0  # not allowed
             if n_allowed == 0:
                 if backtrack and length > 1:
                     length -= 1
@@ -138,9 +168,8 @@ def construct_walks(
                 r = next_uniform(rng_state) * total
                 acc = 0.0
                 for d in range(8):
-                    j = moves[cell, d]
-                    if j >= 0 and visited[j] != stamp:
-                        acc += weight[cell, d]
+                    if weight[d] >= 0.0:
+                        acc += weight[d]
                         chosen = d
                         if r < acc:
                             break
@@ -148,16 +177,13 @@ def construct_walks(
                 # every weight underflowed to 0: choose uniformly among the allowed moves
                 pick = int(next_uniform(rng_state) * n_allowed)
                 for d in range(8):
-                    j = moves[cell, d]
-                    if j >= 0 and visited[j] != stamp:
+                    if weight[d] >= 0.0:
                         chosen = d
                         if pick == 0:
                             break
                         pick -= 1
             if local_xi > 0.0:
-                t = (1.0 - local_xi) * tau[cell, chosen] + local_xi * local_tau0
-                tau[cell, chosen] = t
-                weight[cell, chosen] = t ** alpha * eta_beta[cell, chosen]
+                tau[cell, chosen] = (1.0 - local_xi) * tau[cell, chosen] + local_xi * local_tau0
             path_moves[k, length - 1] = chosen
             if chosen & 1:
                 diagonal += 1
@@ -176,47 +202,76 @@ def construct_walks(
 
 
 @njit(cache=True)
-def deposit(tau, path_cells, path_moves, path_len, ants, amounts):
+def deposit(tau, epoch, settles, now, path_cells, path_moves, path_len, ants, amounts):
     """Add ``amounts[m]`` on every edge of ant ``ants[m]``'s walk."""
     for m in range(ants.shape[0]):
         k = ants[m]
         a = amounts[m]
         for s in range(path_len[k] - 1):
-            tau[path_cells[k, s], path_moves[k, s]] += a
+            cell = path_cells[k, s]
+            if epoch[cell] != now:
+                catch_up(tau, epoch, settles, now, cell)
+            tau[cell, path_moves[k, s]] += a
 
 
 @njit(cache=True)
-def deposit_one(tau, cells, moves, n, amount):
+def deposit_one(tau, epoch, settles, now, cells, moves, n, amount):
     """Add ``amount`` on every edge of one walk given as ``cells[:n]``, ``moves[:n - 1]``."""
     for s in range(n - 1):
-        tau[cells[s], moves[s]] += amount
+        cell = cells[s]
+        if epoch[cell] != now:
+            catch_up(tau, epoch, settles, now, cell)
+        tau[cell, moves[s]] += amount
 
 
 @njit(cache=True)
-def evaporate_walk(tau, cells, moves, n, keep):
+def evaporate_walk(tau, epoch, settles, now, cells, moves, n, keep):
     """tau <- keep * tau on the edges of one walk (ACS's global update evaporates only there)."""
     for s in range(n - 1):
-        tau[cells[s], moves[s]] *= keep
+        cell = cells[s]
+        if epoch[cell] != now:
+            catch_up(tau, epoch, settles, now, cell)
+        tau[cell, moves[s]] *= keep
 
 
 @njit(cache=True)
-def settle(tau, keep, floor, ceiling, eta_beta, alpha, weight):
-    """One pass over every edge: evaporate, clamp, and refresh the weight.
+def fill_eta_beta(moves, width, goal, beta, goal_distance, directional, deviation, out):
+    """eta**beta on every directed edge, the compiled twin of ``heuristic.edge_heuristic``.
 
-    tau <- min(max(keep * tau, floor), ceiling); weight <- tau**alpha * eta**beta.
-    Deposit rules add ``amount / keep`` before this pass, so the result is
-    keep * tau + amount, the update of formulas 2 and 7, in one sweep of memory.
+    Same formulas and constants (``heuristic`` module): d is the Euclidean distance from
+    the candidate j to the goal (``goal_distance``) or the step length; with
+    ``directional``, eta = 1 / (d + phi) with phi = 360 / theta (formulas 4-5), else
+    eta = 1 / max(d, GOAL_DISTANCE_FLOOR). 0 where there is no move.
     """
-    n, k = tau.shape
-    for i in range(n):
-        for d in range(k):
-            t = keep * tau[i, d]
-            if t < floor:
-                t = floor
-            elif t > ceiling:
-                t = ceiling
-            tau[i, d] = t
-            if alpha == 1.0:
-                weight[i, d] = t * eta_beta[i, d]
+    gr = goal // width
+    gc = goal % width
+    for i in range(moves.shape[0]):
+        r = i // width
+        c = i % width
+        for d in range(8):
+            j = moves[i, d]
+            if j < 0:
+                out[i, d] = 0.0
+                continue
+            jr = j // width
+            jc = j % width
+            if goal_distance:
+                dist = math.hypot(jr - gr, jc - gc)
             else:
-                weight[i, d] = t**alpha * eta_beta[i, d]
+                dist = SQRT2 if d & 1 else 1.0
+            if directional:
+                if j == goal:
+                    phi = PHI_AT_GOAL
+                else:
+                    back_r, back_c = r - jr, c - jc
+                    ahead_r, ahead_c = gr - jr, gc - jc
+                    cross = back_r * ahead_c - back_c * ahead_r
+                    dot = back_r * ahead_r + back_c * ahead_c
+                    theta = math.degrees(math.atan2(abs(cross), dot))
+                    if deviation:
+                        theta = 180.0 - theta
+                    phi = 360.0 / max(theta, THETA_FLOOR_DEG)
+                eta = 1.0 / (dist + phi)
+            else:
+                eta = 1.0 / max(dist, GOAL_DISTANCE_FLOOR)
+            out[i, d] = eta**beta

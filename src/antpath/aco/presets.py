@@ -9,6 +9,10 @@
   q0 = 0.9, local update xi = 0.1, global update of the best-so-far walk with rho = 0.1.
 - ``mmas``: Max-Min Ant System (Stuetzle and Hoos 2000): iteration-best deposit,
   pheromone bounded by [tau_min, tau_max], rho = 0.1.
+- ``tiaco-step``: not the paper's default reading but a named variant of it (see
+  docs/tiaco-yonlux.md): d in formula 4 is the step length i -> j (the paper's printed
+  d_ij) and rho is fixed at 0.1; directional factor and high-quality update as ``tiaco``.
+  It reaches the optimum of yonlux_30x30 in 78 of 80 seeds where ``tiaco`` reaches 12.
 
 All take Table 1's ants, iterations, alpha, beta and Q; ACS and MMAS set tau_0
 automatically (``initial_pheromone=0``) because their updates assume a tau_0 on the scale
@@ -18,7 +22,7 @@ Examples
 --------
 >>> from antpath.aco.presets import PRESETS
 >>> sorted(PRESETS)
-['aco', 'acs', 'mmas', 'tiaco']
+['aco', 'acs', 'mmas', 'tiaco', 'tiaco-step']
 >>> PRESETS["tiaco"].directional, PRESETS["tiaco"].evaporation, PRESETS["tiaco"].deposit
 (True, 'adaptive', 'ranked')
 """
@@ -34,6 +38,9 @@ PRESETS: dict[str, ColonyConfig] = {
         label="acs", deposit="acs", q0=0.9, local_xi=0.1, rho=0.1, initial_pheromone=0.0
     ),
     "mmas": ColonyConfig(label="mmas", deposit="mmas", rho=0.1, initial_pheromone=0.0),
+    "tiaco-step": ColonyConfig(
+        label="tiaco-step", directional=True, distance="step", evaporation="fixed", rho=0.1, deposit="ranked"
+    ),
 }
 
 #: the three improvements of tiaco and the field that switches each off

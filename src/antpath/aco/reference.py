@@ -57,26 +57,36 @@ def allowed_moves(moves, cell: int, visited: set[int]) -> list[int]:
     return [d for d in range(8) if moves[cell][d] >= 0 and moves[cell][d] not in visited]
 
 
+def edge_weight(tau, eta_beta, alpha: float):
+    """weight(cell, move) = tau**alpha * eta**beta, formed as the kernel forms it."""
+    if alpha == 1.0:
+        return lambda cell, d: tau[cell][d] * eta_beta[cell][d]
+    return lambda cell, d: tau[cell][d] ** alpha * eta_beta[cell][d]
+
+
 def ant_step(moves, weight, cell: int, visited: set[int], rng: XorShift64Star, q0: float = 0.0) -> int:
-    """One transition, drawing from ``rng`` exactly as the kernel does; -1 if deadlocked."""
+    """One transition, drawing from ``rng`` exactly as the kernel does; -1 if deadlocked.
+
+    ``weight(cell, move)`` gives tau**alpha * eta**beta of an edge.
+    """
     allowed = allowed_moves(moves, cell, visited)
     if not allowed:
         return -1
     # first largest weight in move order, as the kernel's strict '>' finds it
     best = allowed[0]
     for d in allowed:
-        if weight[cell][d] > weight[cell][best]:
+        if weight(cell, d) > weight(cell, best):
             best = d
     if q0 > 0 and rng.uniform() < q0:
         return best
     total = 0.0
     for d in allowed:
-        total += weight[cell][d]
+        total += weight(cell, d)
     if total > 0:
         r = rng.uniform() * total
         acc = 0.0
         for d in allowed:
-            acc += weight[cell][d]
+            acc += weight(cell, d)
             if r < acc:
                 return d
         return allowed[-1]
@@ -84,14 +94,16 @@ def ant_step(moves, weight, cell: int, visited: set[int], rng: XorShift64Star, q
 
 
 def ant_walk(
-    moves, weight, start: int, goal: int, max_steps: int, rng: XorShift64Star,
-    q0: float = 0.0, local_xi: float = 0.0, local_tau0: float = 0.0, tau=None, eta_beta=None,
-    alpha: float = 1.0, backtrack: bool = False,
+    moves, tau, eta_beta, alpha: float, start: int, goal: int, max_steps: int, rng: XorShift64Star,
+    q0: float = 0.0, local_xi: float = 0.0, local_tau0: float = 0.0, backtrack: bool = False,
 ) -> tuple[list[int], list[int], str]:
     """One ant's walk: (cells, moves, status) with status 'arrived', 'deadlocked' or 'too_long'.
 
-    With ``backtrack`` a stuck ant steps back along its walk (the dead cell stays taboo).
+    With ``local_xi`` each traversed edge gets ACS's local update in ``tau`` (a nested
+    list, changed in place); with ``backtrack`` a stuck ant steps back along its walk
+    (the dead cell stays taboo).
     """
+    weight = edge_weight(tau, eta_beta, alpha)
     cells, taken = [start], []
     visited = {start}
     cell = start
@@ -109,13 +121,18 @@ def ant_walk(
         if d < 0:
             return cells, taken, "deadlocked"
         if local_xi > 0:
-            t = (1.0 - local_xi) * tau[cell][d] + local_xi * local_tau0
-            tau[cell][d] = t
-            weight[cell][d] = t**alpha * eta_beta[cell][d]
+            tau[cell][d] = (1.0 - local_xi) * tau[cell][d] + local_xi * local_tau0
         taken.append(d)
         cell = moves[cell][d]
         visited.add(cell)
         cells.append(cell)
+
+
+def lazy_settles(tau: dict, settles) -> dict:
+    """Apply a list of (keep, floor, ceiling) settles to every edge, eagerly."""
+    for keep, floor, ceiling in settles:
+        tau = {e: min(max(keep * t, floor), ceiling) for e, t in tau.items()}
+    return tau
 
 
 Edge = tuple[int, int]  # (cell, move)

@@ -1,8 +1,9 @@
 """The colony's pluggable rules: evaporation schedule and pheromone deposit.
 
 Each rule is a small object the colony loop calls once per iteration; the per-edge work
-is done by the kernel. A deposit rule adds its amounts and returns the :class:`Settle`
-that the loop's one sweep over every edge applies (evaporation and bounds). The formulas are the paper's (NOTES sections 2-3):
+is done by the kernel. A deposit rule adds its amounts to the :class:`Pheromone`, then
+records the iteration's settle (evaporation and bounds), which cells apply lazily; it
+adds ``amount / keep`` so that, once settled, an edge holds keep * tau + amount. The formulas are the paper's (NOTES sections 2-3):
 
 - :class:`FixedEvaporation`: a constant rho (basic ACO).
 - :class:`AdaptiveEvaporation`: rho(n) of formula 6, with its triggers.
@@ -24,11 +25,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import numpy as np
 
-from . import kernel
+from .pheromone import Pheromone
 
 
 # -- evaporation ----------------------------------------------------------------------
@@ -90,18 +90,6 @@ class AdaptiveEvaporation:
 
 
 # -- deposit --------------------------------------------------------------------------
-class Settle(NamedTuple):
-    """What the one-pass sweep after a deposit does: tau <- clip(keep * tau, floor, ceiling).
-
-    A deposit rule adds its amounts divided by ``keep`` first, so the sweep leaves
-    keep * tau + amount on the walked edges (see :func:`kernel.settle`).
-    """
-
-    keep: float
-    floor: float
-    ceiling: float = math.inf
-
-
 @dataclass
 class Walks:
     """This iteration's walks, as the kernel left them (views on the run's buffers)."""
@@ -140,12 +128,12 @@ class AllAntsDeposit:
     def __init__(self, q: float, floor: float):
         self.q, self.floor = q, floor
 
-    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> Settle:
+    def update(self, tau: Pheromone, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> None:
         keep = 1.0 - rho
         if len(walks.arrived):
             amounts = self.q / walks.lengths[walks.arrived]
-            kernel.deposit(tau, walks.cells, walks.moves, walks.length_steps, walks.arrived, amounts / keep)
-        return Settle(keep, self.floor)
+            tau.deposit(walks.cells, walks.moves, walks.length_steps, walks.arrived, amounts / keep)
+        tau.settle(keep, self.floor)
 
 
 class HighQualityDeposit:
@@ -174,15 +162,15 @@ class HighQualityDeposit:
             dtau[longer] = -(((n_max - ranks[longer] + 1) / n_max) ** self.lam) * self.q / mean
         return dtau
 
-    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> Settle:
+    def update(self, tau: Pheromone, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> None:
         keep = 1.0 - rho
         if len(walks.arrived):
             weaken = self.weakening and (n > self.weaken_after or worse)
             dtau = self.amounts(walks.lengths[walks.arrived], weaken)
-            kernel.deposit(tau, walks.cells, walks.moves, walks.length_steps, walks.arrived, rho * dtau / keep)
+            tau.deposit(walks.cells, walks.moves, walks.length_steps, walks.arrived, rho * dtau / keep)
             if weaken and best is not None:
-                kernel.deposit_one(tau, best.cells, best.moves, best.n, rho * self.q / best.length / keep)
-        return Settle(keep, self.floor)
+                tau.deposit_walk(best.cells, best.moves, best.n, rho * self.q / best.length / keep)
+        tau.settle(keep, self.floor)
 
 
 class ACSDeposit:
@@ -195,11 +183,11 @@ class ACSDeposit:
     def __init__(self, q: float, floor: float):
         self.q, self.floor = q, floor
 
-    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> Settle:
+    def update(self, tau: Pheromone, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> None:
         if best is not None:
-            kernel.evaporate_walk(tau, best.cells, best.moves, best.n, 1.0 - rho)
-            kernel.deposit_one(tau, best.cells, best.moves, best.n, rho * self.q / best.length)
-        return Settle(1.0, self.floor)
+            tau.evaporate_walk(best.cells, best.moves, best.n, 1.0 - rho)
+            tau.deposit_walk(best.cells, best.moves, best.n, rho * self.q / best.length)
+        tau.settle(1.0, self.floor)
 
 
 class MaxMinDeposit:
@@ -221,13 +209,13 @@ class MaxMinDeposit:
         tau_min = tau_max * (1.0 - root) / ((self.AVERAGE_CHOICES - 1.0) * root)
         return max(tau_min, self.floor), tau_max
 
-    def update(self, tau, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> Settle:
+    def update(self, tau: Pheromone, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> None:
         keep = 1.0 - rho
         if len(walks.arrived):
             k = int(np.argmin(walks.lengths[walks.arrived]))
             winner = walks.arrived[k : k + 1]
-            kernel.deposit(tau, walks.cells, walks.moves, walks.length_steps, winner,
-                           self.q / walks.lengths[winner] / keep)
+            tau.deposit(walks.cells, walks.moves, walks.length_steps, winner, self.q / walks.lengths[winner] / keep)
         if best is None:
-            return Settle(keep, self.floor)
-        return Settle(keep, *self.bounds(best))
+            tau.settle(keep, self.floor)
+        else:
+            tau.settle(keep, *self.bounds(best))
