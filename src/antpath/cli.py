@@ -173,6 +173,8 @@ def add_plan_parser(subparsers: Any) -> None:
     )
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of the table")
     p.add_argument("--plot", metavar="FILE.png", help="write a figure of the map and path(s) to FILE")
+    p.add_argument("--animate", metavar="FILE.gif",
+                   help="write a GIF of the colony iteration by iteration (one colony algorithm)")
     colony = _colony_cli()
     if colony is not None:
         colony.add_colony_arguments(p)
@@ -243,6 +245,10 @@ def run_plan(args: argparse.Namespace) -> int:
     goal = parse_cell(args.goal, "--goal")
     if args.plot is not None:
         _check_plot_target(args.plot)
+    if args.animate is not None:
+        from .animation import check_target
+
+        check_target(args.animate, args.algorithm)
     original = load_map(args.map, threshold=args.threshold, unknown_as_free=args.unknown_as_free)
     grid = original
     if args.robot_radius is not None or args.robot_radius_m is not None:
@@ -277,6 +283,11 @@ def run_plan(args: argparse.Namespace) -> int:
             )
         except OSError as exc:
             raise PlotWriteError(f"cannot write plot {args.plot}: {exc.strerror or exc}") from None
+
+    if args.animate is not None:
+        from .animation import write_for_cli
+
+        write_for_cli(grid, args.animate, start, goal, algorithm=args.algorithm, seed=seed, **rule, **colony_params)
 
     if args.json:
         where = {"map": args.map, "start": list(start), "goal": list(goal)}

@@ -124,7 +124,7 @@ def pheromone_figure(
         positive = cells.compressed()[cells.compressed() > 0]
         vmin = float(positive.min()) if positive.size else 1e-6
         vmax = max(float(positive.max()) if positive.size else 1.0, vmin * 10)
-        cmap = _heat_colours()
+        cmap = heat_colours()
         image = ax.imshow(cells, cmap=cmap, norm=LogNorm(vmin=vmin, vmax=vmax), interpolation="nearest")
         if result.path:
             ax.plot([c for _, c in result.path], [r for r, _ in result.path], color="cyan", linewidth=0.6,
@@ -140,7 +140,7 @@ def pheromone_figure(
     return fig
 
 
-def _heat_colours():
+def heat_colours():
     from matplotlib import colormaps
 
     return colormaps["magma"].with_extremes(bad="#4a4a4a")  # obstacles: masked, drawn grey
