@@ -181,6 +181,34 @@ def matrix_table(summaries: Sequence[Summary]) -> str:
     return "\n".join(lines)
 
 
+def length_quarter(rows: Rows) -> dict[tuple[str, str], int]:
+    """Each scenario's quarter (0-3) of its file's bucket range: 3 holds the longest problems.
+
+    Buckets grow with the optimal length, so the quarter says how long a problem is
+    relative to the others on its map, whatever the map's size.
+    """
+    top: dict[str, int] = {}
+    for r in rows:
+        top[r["scen"]] = max(top.get(r["scen"], 0), int(r["bucket"]))
+    return {(r["scen"], r["scen_index"]): min(3, 4 * int(r["bucket"]) // (top[r["scen"]] + 1)) for r in rows}
+
+
+def quarter_table(rows: Rows) -> str:
+    """Success per variant in each quarter of the bucket range: where the plain rule breaks."""
+    quarter = length_quarter(rows)
+    groups = _groups(rows, lambda r: (r["label"], quarter[(r["scen"], r["scen_index"])]))
+    labels = sorted({label for label, _ in groups}, key=label_order)
+    lines = ["| algorithm | shortest quarter | second | third | longest quarter |", "|---|---|---|---|---|"]
+    for label in labels:
+        cells = []
+        for q in range(4):
+            members = groups.get((label, q), [])
+            found = sum(r["found"] == "True" for r in members)
+            cells.append(f"{found}/{len(members)} ({_pct(found / len(members))})" if members else "-")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def disagreement_section(found: Sequence[Disagreement], scenarios: int) -> str:
     rule = (f"|published - exact| <= {ABSOLUTE_TOLERANCE:g}, or <= {RELATIVE_TOLERANCE:g} x exact "
             "for files printing fewer than 8 decimals")
@@ -212,6 +240,9 @@ def format_report(rows: Rows, command: str | None = None) -> str:
               "found a path. Gap: length / exact optimum - 1, over the runs that found one. Deadlock "
               "share: deadlocked walks / (ants x iterations), colonies only.", "",
               "## All maps", "", summary_table(summarize(rows, per_map=False)), "",
+              "## Success by problem length", "",
+              "Each file's bucket range cut in four quarters (buckets grow with the optimal length).", "",
+              quarter_table(rows), "",
               "## Success / median gap by map", "", matrix_table(summarize(rows)), "",
               "## Per map and algorithm", "", summary_table(summarize(rows)), ""]
     return "\n".join(parts)
