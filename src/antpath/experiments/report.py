@@ -207,11 +207,16 @@ class Test:
     result: Comparison
     holm_p: float = math.nan
 
+    @property
+    def verdict(self) -> str:
+        r = self.result
+        if r.supported and self.holm_p >= r.alpha:
+            return "not supported after the Holm correction (uncorrected p < 0.05)"
+        return r.verdict
+
     def sentence(self) -> str:
         r = self.result
-        verdict = r.verdict
-        if r.supported and self.holm_p >= r.alpha:
-            verdict = "supported before, not after the Holm correction"
+        verdict = self.verdict
         return (
             f"On {self.map} ({r.n_x} seeds), \"{self.claim.text}\" than {label(self.comparator)} "
             f"({self.claim.what}): **{verdict}**: one-sided Mann-Whitney p = {r.p_value:.3g} "
@@ -255,7 +260,7 @@ def statistics_section(tests: Sequence[Test]) -> list[str]:
     ]
     header = ("claim", "map", "vs", "p (one-sided)", "Holm p", "P(T-IACO lower)", "r", "verdict")
     body = [[t.claim.text, t.map, t.comparator, f"{t.result.p_value:.3g}", f"{t.holm_p:.3g}",
-             f"{t.result.cles:.2f}", f"{t.result.rank_biserial:+.2f}", t.result.verdict] for t in tests]
+             f"{t.result.cles:.2f}", f"{t.result.rank_biserial:+.2f}", t.verdict] for t in tests]
     lines += _table(header, body)
     lines.append("")
     lines += [f"- {t.sentence()}" for t in tests]
