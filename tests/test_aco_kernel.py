@@ -57,8 +57,8 @@ STATUS = {kernel.ARRIVED: "arrived", kernel.DEADLOCKED: "deadlocked", kernel.TOO
 def walk(moves, tau, eta_beta, alpha, start, goal, ants, max_steps, state, buffers,
          q0=0.0, backtrack=False, local_xi=0.0, local_tau0=0.0):
     """The kernel's walks with every cell's pheromone current (no settle pending)."""
-    epoch = np.zeros(tau.shape[0], np.int64)
-    settles = np.zeros((1, 3))
+    epoch = np.zeros(tau.shape[0], np.int64)  # every cell current with settle 0
+    settles = np.array([[1.0, -math.inf, math.inf]])
     return kernel.construct_walks(
         moves, tau, eta_beta, alpha, epoch, settles, 0, start, goal, ants, max_steps, q0, backtrack,
         local_xi, local_tau0, state, buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"],
@@ -108,13 +108,13 @@ def test_kernel_walks_equal_reference_walks(map_seed, rng_seed, q0, local_xi, al
 def test_lazy_settles_equal_eager_sweeps(seed, iterations, mmas_like):
     """Cells that catch up late hold exactly what sweeping every edge each iteration gives."""
     rng = np.random.default_rng(seed)
-    n_cells = 10
+    n_cells = 14  # walks cover at most 9 of them: some stay untouched to the end
     lazy = Pheromone(n_cells, iterations, 2.0)
     eager = {(i, d): 2.0 for i in range(n_cells) for d in range(8)}
     for _ in range(iterations):
         # deposit on a random walk over a few cells, then settle
-        k = int(rng.integers(2, n_cells))
-        walk_cells = rng.choice(n_cells, size=k, replace=False).astype(np.int32)
+        k = int(rng.integers(2, 10))
+        walk_cells = rng.choice(n_cells - 4, size=k, replace=False).astype(np.int32)
         walk_moves = rng.integers(0, 8, size=k).astype(np.int8)
         amount = float(rng.uniform(-1, 3))
         lazy.deposit_walk(walk_cells, walk_moves, k, amount)
@@ -125,6 +125,7 @@ def test_lazy_settles_equal_eager_sweeps(seed, iterations, mmas_like):
         ceiling = float(rng.uniform(2.0, 6.0)) if mmas_like else math.inf
         lazy.settle(keep, floor, ceiling)
         eager = reference.lazy_settles(eager, [(keep, floor, ceiling)])
+    assert (lazy.epoch[-4:] == -1).all()
     got = lazy.current()
     assert max(abs(got[i, d] - t) for (i, d), t in eager.items()) == 0.0
 
@@ -153,8 +154,7 @@ def _walks_on_grid(seed: int):
 
 def apply(rule, tau, walks, best, rho, n=1, worse=False):
     """A deposit rule and its settle, as the colony runs them; ``tau`` gets the result."""
-    pheromone = Pheromone(tau.shape[0], 1, 0.0)
-    pheromone.tau[:] = tau
+    pheromone = Pheromone.from_array(tau, 1)
     rule.update(pheromone, walks, best, rho, n, worse)
     tau[:] = pheromone.current()
 

@@ -192,8 +192,10 @@ def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int
     local_tau0 = tau0 if config.local_xi > 0 else 0.0
 
     ants, iterations = config.ants, config.iterations
-    path_cells = np.zeros((ants, max_steps + 1), dtype=np.int32)
-    path_moves = np.zeros((ants, max_steps + 1), dtype=np.int8)
+    # np.empty: the kernel writes a walk before anything reads it, and pages no walk
+    # reaches are never touched (a long bound costs address space, not memory)
+    path_cells = np.empty((ants, max_steps + 1), dtype=np.int32)
+    path_moves = np.empty((ants, max_steps + 1), dtype=np.int8)
     path_len = np.zeros(ants, dtype=np.int64)
     n_straight = np.zeros(ants, dtype=np.int64)
     n_diagonal = np.zeros(ants, dtype=np.int64)

@@ -82,10 +82,28 @@ def catch_up(tau, epoch, settles, now, cell):
 
 
 @njit(cache=True)
-def catch_up_all(tau, epoch, settles, now):
-    """Bring every cell up to date (for the final pheromone a report draws)."""
+def catch_up_all(tau, epoch, settles, now, initial):
+    """Bring every cell up to date (for the final pheromone a report draws).
+
+    A cell no ant or deposit ever touched (epoch -1) still holds ``initial`` on all its
+    edges, so its settled value is computed once and shared: a big map whose ants
+    walked a corner costs one pass, not one pass per settle.
+    """
+    pristine = initial
+    for m in range(1, now + 1):
+        t = settles[m, 0] * pristine
+        if t < settles[m, 1]:
+            t = settles[m, 1]
+        elif t > settles[m, 2]:
+            t = settles[m, 2]
+        pristine = t
     for cell in range(tau.shape[0]):
-        catch_up(tau, epoch, settles, now, cell)
+        if epoch[cell] < 0:
+            for d in range(8):
+                tau[cell, d] = pristine
+            epoch[cell] = now
+        else:
+            catch_up(tau, epoch, settles, now, cell)
 
 
 @njit(cache=True)
@@ -245,6 +263,9 @@ def fill_eta_beta(moves, width, goal, beta, goal_distance, directional, deviatio
     """
     gr = goal // width
     gc = goal % width
+    # Table 1's beta = 7 is whole: repeated multiplication is several times cheaper than pow
+    whole = beta == np.floor(beta) and 0.0 <= beta <= 64.0
+    power = int(beta) if whole else 0
     for i in range(moves.shape[0]):
         r = i // width
         c = i % width
@@ -274,4 +295,10 @@ def fill_eta_beta(moves, width, goal, beta, goal_distance, directional, deviatio
                 eta = 1.0 / (dist + phi)
             else:
                 eta = 1.0 / max(dist, GOAL_DISTANCE_FLOOR)
-            out[i, d] = eta**beta
+            if whole:
+                value = 1.0
+                for _ in range(power):
+                    value *= eta
+                out[i, d] = value
+            else:
+                out[i, d] = eta**beta

@@ -28,10 +28,22 @@ class Pheromone:
     """tau on every directed edge, current once :meth:`current` is called."""
 
     def __init__(self, n_cells: int, iterations: int, initial: float):
-        self.tau = np.full((n_cells, 8), float(initial))
-        self.epoch = np.zeros(n_cells, dtype=np.int64)  # last settle each cell has applied
-        self.settles = np.zeros((iterations + 1, 3))  # row m: keep, floor, ceiling of settle m
+        self.initial = float(initial)
+        self.tau = np.full((n_cells, 8), self.initial)
+        # last settle each cell has applied; -1: never touched, still ``initial`` everywhere
+        self.epoch = np.full(n_cells, -1, dtype=np.int64)
+        # row m: keep, floor, ceiling of settle m; row 0 is the identity (for epoch -1)
+        self.settles = np.zeros((iterations + 1, 3))
+        self.settles[0] = (1.0, -math.inf, math.inf)
         self.now = 0  # settles recorded so far
+
+    @classmethod
+    def from_array(cls, tau: np.ndarray, iterations: int) -> "Pheromone":
+        """A pheromone holding a given (cells x 8) array, every cell current."""
+        pheromone = cls(tau.shape[0], iterations, 0.0)
+        pheromone.tau[:] = tau
+        pheromone.epoch[:] = 0
+        return pheromone
 
     def settle(self, keep: float, floor: float, ceiling: float = math.inf) -> None:
         """End of an iteration: tau <- clip(keep * tau, floor, ceiling) on every edge (lazily)."""
@@ -50,5 +62,5 @@ class Pheromone:
 
     def current(self) -> np.ndarray:
         """The pheromone of every edge after the settles so far."""
-        kernel.catch_up_all(self.tau, self.epoch, self.settles, self.now)
+        kernel.catch_up_all(self.tau, self.epoch, self.settles, self.now, self.initial)
         return self.tau
