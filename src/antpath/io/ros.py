@@ -87,6 +87,11 @@ def read_ros_yaml(path: Path) -> dict:
         where = f" line {mark.line + 1}" if mark is not None else ""
         problem = getattr(exc, "problem", None) or "malformed YAML"
         raise InvalidMap(f"{path}{where}: {problem}; fix the YAML (keys image, resolution, origin, ...)") from None
+    except (ValueError, TypeError, OverflowError) as exc:
+        # PyYAML builds scalars with int(), float() and datetime(): a 5000-digit number or
+        # the date 2001-13-45 raises ValueError from the constructor, not a YAMLError
+        reason = " ".join(str(exc).split())[:120]
+        raise InvalidMap(f"{path}: a value cannot be read ({reason}); fix the YAML (keys image, resolution, ...)") from None
     if info is None:
         raise InvalidMap(f"{path} is empty; a ROS map YAML needs at least 'image' and 'resolution'")
     if not isinstance(info, dict):
