@@ -17,6 +17,13 @@ from antpath.metrics import count_turns, path_length, validate_path
 PRESET_NAMES = sorted(PRESETS)
 
 
+def same_history(a: dict, b: dict) -> bool:
+    """Equal, key for key, with nan (no ant arrived) equal to nan."""
+    return a.keys() == b.keys() and all(
+        np.array_equal(np.asarray(a[k], float), np.asarray(b[k], float), equal_nan=True) for k in a
+    )
+
+
 @st.composite
 def maps_with_endpoints(draw):
     rows, cols = draw(st.integers(2, 14)), draw(st.integers(2, 14))
@@ -65,10 +72,10 @@ def test_same_seed_same_result_bit_for_bit(preset):
     a = antpath.plan(grid, algorithm=preset, seed=123, iterations=20)
     b = antpath.plan(grid, algorithm=preset, seed=123, iterations=20)
     assert a.path == b.path and a.length == b.length
-    assert a.history == b.history
+    assert same_history(a.history, b.history)
     assert np.array_equal(a.pheromone, b.pheromone)
     c = antpath.plan(grid, algorithm=preset, seed=124, iterations=20)
-    assert c.history != a.history, "another seed should draw other walks"
+    assert not same_history(c.history, a.history), "another seed should draw other walks"
 
 
 def test_history_records_every_iteration():
@@ -150,3 +157,27 @@ def test_backtracking_rescues_ants_from_the_pocket():
                            backtrack=True)
     assert sum(plain.history["deadlocked"]) > 0
     assert sum(rescued.history["deadlocked"]) == 0 and sum(rescued.history["retreats"]) > 0
+
+
+@pytest.mark.parametrize("preset", PRESET_NAMES)
+def test_on_iteration_sees_every_iteration_and_changes_nothing(preset):
+    grid = antpath.load_map("demo20")
+    seen = []
+
+    def record(view):
+        seen.append((view.n, view.pheromone.copy(), list(view.walk), list(view.best), view.rho))
+
+    watched = antpath.plan(grid, algorithm=preset, seed=9, ants=12, iterations=8, on_iteration=record)
+    plain = antpath.plan(grid, algorithm=preset, seed=9, ants=12, iterations=8)
+    assert same_history(watched.history, plain.history) and watched.path == plain.path
+    assert np.array_equal(watched.pheromone, plain.pheromone)
+    assert [n for n, *_ in seen] == list(range(1, 9))
+    assert np.array_equal(seen[-1][1], plain.pheromone)
+    assert seen[-1][3] == plain.path
+    assert [rho for *_, rho in seen] == plain.history["rho"]  # rho is never nan
+    for n, _, walk, _, _ in seen:
+        best = plain.history["best"][n - 1]
+        if walk:
+            assert path_length(walk) == best
+        else:
+            assert not math.isfinite(best)

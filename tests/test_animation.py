@@ -7,6 +7,7 @@ import pytest
 from PIL import Image
 
 import antpath
+import antpath.metrics
 from antpath.animation import colony_frames, save_animation
 from antpath.cli import main
 
@@ -16,23 +17,22 @@ def grid():
     return antpath.load_map("demo20")
 
 
-def test_fixed_rho_frames_are_exact_prefixes(grid):
-    frames = colony_frames(grid, algorithm="aco", seed=4, ants=10, iterations=6)
-    assert [f.iteration for f in frames] == list(range(1, 7)) and all(f.exact for f in frames)
-    full = frames[-1].result.history
+@pytest.mark.parametrize("algorithm", ["aco", "tiaco"])
+def test_frames_are_the_run_iteration_by_iteration(grid, algorithm):
+    # tiaco with a short schedule: stage 3 of formula 6 (which uses the total) is inside
+    frames = colony_frames(grid, algorithm=algorithm, seed=2, ants=10, iterations=12, n_ta=2, n_tb=4)
+    assert [f.iteration for f in frames] == list(range(1, 13))
+    full = antpath.plan(grid, algorithm=algorithm, seed=2, ants=10, iterations=12, n_ta=2, n_tb=4)
+    assert np.array_equal(frames[-1].result.pheromone, full.pheromone)
+    assert frames[-1].result.path == full.path
     for f in frames:
-        assert f.result.history["best_so_far"] == full["best_so_far"][: f.iteration]
-
-
-def test_adaptive_rho_frames_after_ntb_are_flagged(grid):
-    # stage 3 of formula 6 uses the total iteration count: re-runs shorter than the
-    # whole cannot follow it once n > nTb and stagnation triggers it
-    frames = colony_frames(grid, algorithm="tiaco", seed=2, ants=10, iterations=12, n_ta=2, n_tb=4,
-                           every=1)
-    exact = {f.iteration: f.exact for f in frames}
-    assert all(exact[k] for k in range(1, 5))  # up to nTb the schedule ignores the total
-    assert exact[12]
-    assert not all(exact[k] for k in range(5, 12))
+        so_far = full.history["best_so_far"][f.iteration - 1]
+        assert f.result.length == so_far  # inf while no ant has arrived
+        if f.result.path:
+            assert antpath.metrics.path_length(f.result.path) == so_far
+        if f.walk:
+            assert antpath.metrics.path_length(f.walk) == full.history["best"][f.iteration - 1]
+    assert not np.array_equal(frames[0].result.pheromone, frames[-1].result.pheromone)
 
 
 def test_every_keeps_first_and_last(grid):

@@ -1,25 +1,18 @@
-"""A GIF of a colony run, iteration by iteration: pheromone, best walk, best so far.
+"""A GIF of a colony run, iteration by iteration: pheromone, that iteration's best walk,
+best so far.
 
-The colony records no per-iteration pheromone, and this module does not reach into its
-loop. Frame k is instead the same seed re-run with ``iterations=k`` (a few ms each): the
-run is deterministic, so its first k iterations are the first k of the full run *as
-long as nothing in them depends on the total iteration count*. One thing does: stage 3
-of the adaptive rho (formula 6) uses rho0^((n_max - n + 1)/n_max) with n_max the total,
-so for ``tiaco`` the frames after nTb can differ from the full run. Each frame is
-therefore checked rather than assumed: its history (iteration best, best so far, mean,
-rho, arrivals, deadlocks) must equal the first k entries of the full run's; a frame
-that fails is marked "approximate" in its title. The last frame is always the full run.
-An exact animation of every preset needs a per-iteration callback in the colony loop
-(see docs/reproduce.md).
+The frames come from one run: :func:`antpath.plan` calls ``on_iteration`` after every
+iteration with the current pheromone and walks, which does not change the run (a test
+holds the watched and the unwatched run equal), so every frame is exact for every preset.
 
 Examples
 --------
->>> import antpath, tempfile, pathlib
+>>> import antpath
 >>> from antpath.animation import colony_frames
 >>> grid = antpath.load_map("demo20")
->>> frames = colony_frames(grid, algorithm="aco", seed=1, ants=10, iterations=4)
->>> [f.iteration for f in frames], all(f.exact for f in frames)
-([1, 2, 3, 4], True)
+>>> frames = colony_frames(grid, algorithm="tiaco", seed=1, ants=10, iterations=4)
+>>> [f.iteration for f in frames]
+[1, 2, 3, 4]
 """
 
 from __future__ import annotations
@@ -34,12 +27,10 @@ import numpy as np
 
 from .errors import AntpathError, InvalidParameter
 from .grid import GridMap
+from .metrics import count_turns, path_length
 from .result import PlanResult
 
 Cell = tuple[int, int]
-
-#: history series whose prefix must match for a frame to count as exact
-_FINGERPRINT = ("best", "best_so_far", "mean", "rho", "arrived", "deadlocked")
 
 
 @dataclass
@@ -47,18 +38,8 @@ class Frame:
     """The colony after ``iteration`` iterations."""
 
     iteration: int
-    result: PlanResult  # the re-run with iterations=iteration: its pheromone and best path
-    exact: bool  # its history equals the full run's first ``iteration`` entries
-
-
-def _same_prefix(short: dict, full: dict, k: int) -> bool:
-    for name in _FINGERPRINT:
-        a, b = short.get(name), full.get(name)
-        if a is None or b is None:
-            continue
-        if not np.array_equal(np.asarray(a[:k], float), np.asarray(b[:k], float), equal_nan=True):
-            return False
-    return True
+    result: PlanResult  # the run's result, with the pheromone and best path of this iteration
+    walk: list  # this iteration's best walk ([] if no ant arrived)
 
 
 def colony_frames(
@@ -71,21 +52,29 @@ def colony_frames(
     every: int = 1,
     **parameters: Any,
 ) -> list[Frame]:
-    """One frame per ``every`` iterations (and the last), by deterministic re-runs."""
-    from .planner import plan
+    """One frame per ``every`` iterations (and the first and last), from one run."""
+    import dataclasses
 
-    full = plan(grid, start, goal, algorithm=algorithm, seed=seed, **parameters)
-    if full.history is None:
+    from .planner import colony_presets, plan
+
+    if algorithm not in colony_presets():
         raise ValueError(f"{algorithm} is not a colony planner: there is nothing to animate")
+    every = max(int(every), 1)
+    snapshots: list[tuple[int, np.ndarray, list, list]] = []
+
+    def keep(view) -> None:
+        if view.n == 1 or view.n % every == 0:
+            snapshots.append((view.n, view.pheromone.copy(), list(view.walk), list(view.best)))
+
+    full = plan(grid, start, goal, algorithm=algorithm, seed=seed, on_iteration=keep, **parameters)
     total = len(full.history["best_so_far"])
-    steps = sorted(set(range(every, total, max(every, 1))) | {1, total}) if total > 1 else [1]
+    if snapshots[-1][0] != total:  # the last frame is the whole run
+        snapshots.append((total, full.pheromone, [], full.path))
     frames = []
-    for k in steps:
-        if k == total:
-            frames.append(Frame(k, full, True))
-            continue
-        run = plan(grid, start, goal, algorithm=algorithm, seed=seed, **{**parameters, "iterations": k})
-        frames.append(Frame(k, run, _same_prefix(run.history, full.history, k)))
+    for n, pheromone, walk, best in snapshots:
+        result = dataclasses.replace(full, path=best, found=bool(best), pheromone=pheromone,
+                                     length=path_length(best) if best else math.inf, turns=count_turns(best))
+        frames.append(Frame(n, result, walk))
     return frames
 
 
@@ -97,8 +86,7 @@ def _title(frame: Frame, total: int) -> str:
     def length(x: float) -> str:
         return "none" if x is None or not math.isfinite(x) else f"{x:.4f}"
 
-    note = "" if frame.exact else "  (approximate: rho stage 3 depends on the total)"
-    return (f"{frame.result.algorithm}, seed {frame.result.seed}: iteration {k}/{total}{note}\n"
+    return (f"{frame.result.algorithm}, seed {frame.result.seed}: iteration {k}/{total}\n"
             f"this iteration's best {length(best)}, best so far {length(so_far)}, rho {rho:.3g}")
 
 
@@ -133,7 +121,9 @@ def save_animation(
     positive = np.concatenate([c.compressed()[c.compressed() > 0] for c in cells])
     norm = LogNorm(vmin=float(positive.min()), vmax=max(float(positive.max()), float(positive.min()) * 10))
     image = heat_ax.imshow(cells[0], cmap=heat_colours(), norm=norm, interpolation="nearest")
-    best_line, = heat_ax.plot([], [], color="cyan", linewidth=1.2)
+    walk_line, = heat_ax.plot([], [], color="white", linewidth=0.8, linestyle=":", label="iteration's best walk")
+    best_line, = heat_ax.plot([], [], color="cyan", linewidth=1.2, label="best so far")
+    heat_ax.legend(fontsize=6, loc="lower left")
     heat_ax.set_xticks([])
     heat_ax.set_yticks([])
     fig.colorbar(image, ax=heat_ax, shrink=0.8, label="pheromone per cell")
@@ -160,6 +150,7 @@ def save_animation(
         image.set_data(data)
         path_cells = frame.result.path
         best_line.set_data([c for _, c in path_cells], [r for r, _ in path_cells])
+        walk_line.set_data([c for _, c in frame.walk], [r for r, _ in frame.walk])
         iteration_line.set_data(iterations[:k], series["best"][:k])
         so_far_line.set_data(iterations[:k], series["best_so_far"][:k])
         title.set_text(_title(frame, total))
@@ -186,7 +177,7 @@ def save_colony_animation(
     fps: float = 8.0,
     **parameters: Any,
 ) -> list[Frame]:
-    """Re-run, check and draw a colony run as ``path`` (a .gif); returns the frames."""
+    """Run and draw a colony as ``path`` (a .gif); returns the frames."""
     frames = colony_frames(grid, start, goal, algorithm=algorithm, seed=seed, every=every, **parameters)
     save_animation(grid, frames, path, optimum=frames[-1].result.optimal_length, fps=fps)
     return frames

@@ -64,6 +64,7 @@ def plan(
     robot_radius: float | None = None,
     robot_radius_m: float | None = None,
     raise_on_no_path: bool = False,
+    on_iteration: Callable[..., None] | None = None,
     **parameters: Any,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` (default: top-left to bottom-right corner).
@@ -81,6 +82,9 @@ def plan(
         Inflate obstacles by this radius in cells or metres before planning.
     raise_on_no_path : bool
         Raise :class:`antpath.errors.NoPath` instead of returning ``found=False``.
+    on_iteration : callable
+        Colony planners only: called after every iteration with an
+        :class:`antpath.aco.colony.IterationView` (pheromone, walks, rho), for animations.
     **parameters
         Colony parameters (``ants``, ``iterations``, ``alpha``, ``beta``, ``rho``, ...).
 
@@ -99,6 +103,8 @@ def plan(
     truth = exact.dijkstra(grid, start, goal, **rule)
     name = algorithm.lower()
     if name in EXACT_PLANNERS:
+        if on_iteration is not None:
+            raise InvalidParameter(f"{name} is exact: it has no iterations to report (on_iteration)")
         if parameters:
             raise InvalidParameter(
                 f"{name} is exact and takes no colony parameters (got {', '.join(sorted(parameters))})"
@@ -112,7 +118,8 @@ def plan(
             )
         from .aco.colony import run_colony
 
-        result = run_colony(grid, start, goal, presets[name], seed=seed, rule=rule, **parameters)
+        result = run_colony(grid, start, goal, presets[name], seed=seed, rule=rule,
+                            on_iteration=on_iteration, **parameters)
     result.optimal_length = truth.length if truth.found else None
     if not truth.found and raise_on_no_path:
         raise NoPath(f"no path joins start {start} and goal {goal} on this map")

@@ -21,7 +21,8 @@ from __future__ import annotations
 import math
 import os
 import time
-from typing import Any
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -145,6 +146,16 @@ def _already_there(grid, start, config, seed, seconds) -> PlanResult:
                       parameters=config.to_dict(), history=history, first_best_iteration=1)
 
 
+class IterationView(NamedTuple):
+    """What ``on_iteration`` sees after iteration ``n``'s update (read, do not keep)."""
+
+    n: int
+    pheromone: np.ndarray  # (cells x 8), current; the live array: copy it to keep it
+    walk: list  # this iteration's best walk, (row, col) cells; [] if no ant arrived
+    best: list  # the best walk so far, (row, col) cells; [] if none yet
+    rho: float
+
+
 def run_colony(
     grid: GridMap,
     start: Cell,
@@ -153,11 +164,14 @@ def run_colony(
     *,
     seed: int | None = None,
     rule: dict[str, Any] | None = None,
+    on_iteration: Callable[[IterationView], None] | None = None,
     **overrides: Any,
 ) -> PlanResult:
     """Run one colony from ``start`` to ``goal``; ``overrides`` change preset fields.
 
     ``rule`` holds the move rule (``connectivity``, ``corner_cutting``).
+    ``on_iteration``, if given, is called after every iteration with an
+    :class:`IterationView` (for animations); it does not change the run.
     """
     config = preset.with_overrides(**overrides) if overrides else preset
     if seed is None:
@@ -166,12 +180,13 @@ def run_colony(
         raise InvalidParameter(f"seed must be a non-negative whole number, got {seed!r}")
     seed = int(seed)
     compile_seconds = ensure_compiled()
-    result = _run(grid, start, goal, config, seed, rule or {})
+    result = _run(grid, start, goal, config, seed, rule or {}, on_iteration)
     result.compile_seconds = compile_seconds
     return result
 
 
-def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict) -> PlanResult:
+def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict,
+         on_iteration: Callable[[IterationView], None] | None = None) -> PlanResult:
     """The colony loop proper (arguments already validated)."""
     t0 = time.perf_counter()
     table = grid.neighbours(rule.get("connectivity", 8), rule.get("corner_cutting", False))
@@ -257,6 +272,14 @@ def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int
         deadlocked_count[i] = int((status == kernel.DEADLOCKED).sum())
         step_count[i] = int(path_len.sum()) - ants + 2 * int(retreats.sum())
         retreat_count[i] = int(retreats.sum())
+        if on_iteration is not None:
+            # catching every cell up leaves the pheromone bit for bit as lazy settles would
+            walk = []
+            if len(arrived):
+                k = int(arrived[np.argmin(lengths[arrived])])
+                walk = [grid.cell(int(c)) for c in path_cells[k, : path_len[k]]]
+            so_far = [] if best is None else [grid.cell(int(c)) for c in best.cells]
+            on_iteration(IterationView(n, tau.current(), walk, so_far, rho))
     seconds = time.perf_counter() - t0
 
     if best is None:
