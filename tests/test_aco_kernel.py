@@ -117,7 +117,7 @@ def test_lazy_settles_equal_eager_sweeps(seed, iterations, mmas_like):
         walk_cells = rng.choice(n_cells - 4, size=k, replace=False).astype(np.int32)
         walk_moves = rng.integers(0, 8, size=k).astype(np.int8)
         amount = float(rng.uniform(-1, 3))
-        lazy.deposit_walk(walk_cells, walk_moves, k, amount)
+        lazy.update_walk(walk_cells, walk_moves, k, amount)
         for s in range(k - 1):
             eager[(int(walk_cells[s]), int(walk_moves[s]))] += amount
         keep = float(rng.uniform(0.05, 1.0))

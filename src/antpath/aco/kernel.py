@@ -233,23 +233,17 @@ def deposit(tau, epoch, settles, now, path_cells, path_moves, path_len, ants, am
 
 
 @njit(cache=True)
-def deposit_one(tau, epoch, settles, now, cells, moves, n, amount):
-    """Add ``amount`` on every edge of one walk given as ``cells[:n]``, ``moves[:n - 1]``."""
+def update_walk(tau, epoch, settles, now, cells, moves, n, keep, amount):
+    """tau <- keep * tau + amount on every edge of one walk (``cells[:n]``, ``moves[:n - 1]``).
+
+    The best-so-far reinforcement of formula 9 (keep = 1) and ACS's global update
+    (evaporation and deposit on the best walk only) are both this.
+    """
     for s in range(n - 1):
         cell = cells[s]
         if epoch[cell] != now:
             catch_up(tau, epoch, settles, now, cell)
-        tau[cell, moves[s]] += amount
-
-
-@njit(cache=True)
-def evaporate_walk(tau, epoch, settles, now, cells, moves, n, keep):
-    """tau <- keep * tau on the edges of one walk (ACS's global update evaporates only there)."""
-    for s in range(n - 1):
-        cell = cells[s]
-        if epoch[cell] != now:
-            catch_up(tau, epoch, settles, now, cell)
-        tau[cell, moves[s]] *= keep
+        tau[cell, moves[s]] = keep * tau[cell, moves[s]] + amount
 
 
 @njit(cache=True)

@@ -54,11 +54,9 @@ class Pheromone:
         """Add ``amounts[m]`` on the edges of the walk of ant ``ants[m]``."""
         kernel.deposit(self.tau, self.epoch, self.settles, self.now, cells, moves, steps, ants, amounts)
 
-    def deposit_walk(self, cells, moves, n, amount: float) -> None:
-        kernel.deposit_one(self.tau, self.epoch, self.settles, self.now, cells, moves, n, amount)
-
-    def evaporate_walk(self, cells, moves, n, keep: float) -> None:
-        kernel.evaporate_walk(self.tau, self.epoch, self.settles, self.now, cells, moves, n, keep)
+    def update_walk(self, cells, moves, n, amount: float, keep: float = 1.0) -> None:
+        """tau <- keep * tau + amount on the edges of one walk."""
+        kernel.update_walk(self.tau, self.epoch, self.settles, self.now, cells, moves, n, keep, amount)
 
     def current(self) -> np.ndarray:
         """The pheromone of every edge after the settles so far."""

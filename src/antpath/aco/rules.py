@@ -169,7 +169,7 @@ class HighQualityDeposit:
             dtau = self.amounts(walks.lengths[walks.arrived], weaken)
             tau.deposit(walks.cells, walks.moves, walks.length_steps, walks.arrived, rho * dtau / keep)
             if weaken and best is not None:
-                tau.deposit_walk(best.cells, best.moves, best.n, rho * self.q / best.length / keep)
+                tau.update_walk(best.cells, best.moves, best.n, rho * self.q / best.length / keep)
         tau.settle(keep, self.floor)
 
 
@@ -185,8 +185,7 @@ class ACSDeposit:
 
     def update(self, tau: Pheromone, walks: Walks, best: BestWalk | None, rho: float, n: int, worse: bool) -> None:
         if best is not None:
-            tau.evaporate_walk(best.cells, best.moves, best.n, 1.0 - rho)
-            tau.deposit_walk(best.cells, best.moves, best.n, rho * self.q / best.length)
+            tau.update_walk(best.cells, best.moves, best.n, rho * self.q / best.length, keep=1.0 - rho)
         tau.settle(1.0, self.floor)
 
 
