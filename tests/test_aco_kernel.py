@@ -14,6 +14,7 @@ from antpath.aco.colony import seed_state
 from antpath.aco.rules import (
     ACSDeposit,
     AllAntsDeposit,
+    MaxMinDeposit,
     BestWalk,
     HighQualityDeposit,
     Walks,
@@ -224,3 +225,20 @@ def test_compiled_heuristic_equals_the_numpy_heuristic(distance, directional, re
     eta = edge_heuristic(moves, grid.width, goal, distance=distance, directional=directional,
                          direction_reading=reading)
     np.testing.assert_allclose(out, eta**7.0, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_mmas_deposit_equals_its_reference(seed):
+    grid, walks, paths, lengths = _walks_on_grid(seed)
+    rng = np.random.default_rng(seed)
+    tau = rng.uniform(0.05, 2, (grid.n_cells, 8))
+    k_best = int(np.argmin(lengths))
+    best = BestWalk(np.array(paths[k_best][0], np.int32), np.array(paths[k_best][1], np.int8),
+                    len(paths[k_best][0]), lengths[k_best])
+    expected = reference.mmas_update(_as_dict(tau), paths, lengths, 0.1, 10.0, lengths[k_best],
+                                     len(paths[k_best][1]), 0.05, 1e-6)
+    apply(MaxMinDeposit(10.0, 0.1, 0.05, 1e-6), tau, walks, best, 0.1)
+    got = _as_dict(tau)
+    assert max(abs(got[e] - expected[e]) for e in expected) < 1e-12
+    tau_max = 10.0 / (0.1 * lengths[k_best])
+    assert tau.max() <= tau_max and tau.min() > 1e-6  # bounded, and the floor lifted to tau_min

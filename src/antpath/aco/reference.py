@@ -191,3 +191,21 @@ def adaptive_rho(n: int, rho0: float, n_ta: int, n_tb: int, n_max: int, reading:
         exponent = {"printed": n, "n_over_ntb": n / n_tb, "ntb_over_n": n_tb / n}[reading]
         return rho0**exponent
     return rho0 ** ((n_max - n + 1) / n_max)
+
+
+def mmas_update(tau: dict[Edge, float], paths, lengths, rho: float, q: float, best_length: float,
+                best_moves: int, p_best: float, floor: float, average_choices: float = 4.0):
+    """MMAS: evaporate, the iteration's best ant adds Q / L, then clamp to [tau_min, tau_max].
+
+    tau_max = Q / (rho L_best); tau_min = tau_max (1 - p^(1/n)) / ((avg - 1) p^(1/n)),
+    n = moves of the best walk so far (Stuetzle and Hoos 2000).
+    """
+    new = {e: (1 - rho) * t for e, t in tau.items()}
+    if paths:
+        k = min(range(len(lengths)), key=lambda i: (lengths[i], i))
+        for e in edges(*paths[k]):
+            new[e] += q / lengths[k]
+    tau_max = q / (rho * best_length)
+    root = p_best ** (1.0 / max(best_moves, 1))
+    tau_min = max(tau_max * (1 - root) / ((average_choices - 1) * root), floor)
+    return {e: min(max(t, tau_min), tau_max) for e, t in new.items()}
