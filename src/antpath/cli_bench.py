@@ -20,11 +20,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from .aco.cli_options import add_colony_arguments, colony_parameters
 from .benchmark import bench_row, bench_specs, collect, disagreements, format_report, summarize, variants
 from .benchmark.report import summary_table
 from .benchmark.runs import REMEDIES
 from .benchmark.scenarios import parse_buckets
-from .errors import EXIT_FOUND
+from .errors import EXIT_FOUND, InvalidParameter
 from .runner import read_rows, run_campaign
 
 DEFAULT_ALGORITHMS = "astar,aco,tiaco,acs,mmas"
@@ -83,8 +84,6 @@ def add_bench_parser(subparsers: Any) -> None:
     again = p.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true", help="keep DIR/bench.csv's rows, run only the missing")
     again.add_argument("--overwrite", action="store_true", help="replace an existing DIR/bench.csv")
-    from .aco.cli_options import add_colony_arguments
-
     add_colony_arguments(p)
     p.set_defaults(run=run_bench)
 
@@ -115,9 +114,6 @@ def command_line(args: argparse.Namespace, colony_params: dict[str, Any]) -> str
 
 
 def run_bench(args: argparse.Namespace) -> int:
-    from .aco.cli_options import colony_parameters
-    from .errors import InvalidParameter
-
     if args.seeds < 1:
         raise InvalidParameter(f"--seeds must be >= 1, got {args.seeds}")
     colony_params = dict(colony_parameters(args))
