@@ -227,6 +227,10 @@ def format_table(map_label: str, grid: GridMap, results: Sequence[PlanResult]) -
     for row in rows:
         cells = [v.ljust(w) if i in left else v.rjust(w) for i, (v, w) in enumerate(zip(row, widths))]
         lines.append("  ".join(cells).rstrip())
+    compile_seconds = sum(r.compile_seconds for r in results)
+    if compile_seconds > 0:
+        # kept out of "seconds": the kernels compile (or load from numba's cache) once per process
+        lines.append(f"(colony kernels compiled or loaded once: {compile_seconds:.2f} s, not in 'seconds')")
     return "\n".join(lines)
 
 
