@@ -8,8 +8,8 @@ malformed ROS YAML and .map header, garbage image, --start syntax, negative radi
 --plot, unknown --algorithm) and the colony flags ``tests/test_aco_cli.py`` checks are not
 repeated. Valid corner cases (1x1 and 1xN maps, start == goal) are checked at the end.
 
-Cases marked ``xfail(strict=True)`` are bugs in files outside the loaders; the reason
-names the file and the proposed fix, and the mark goes when the fix lands.
+The cases in ``FIXED`` were bugs outside the loaders when this file was written; each
+keeps the fix it got beside it.
 """
 
 from __future__ import annotations
@@ -224,8 +224,8 @@ CASES: dict[str, Case] = {
                                         {"ok.txt": OPEN, "c.toml": "ants = 5\n"}),
 }
 
-# bugs in files outside the loaders: each case states the fix it waits for
-BUGS: dict[str, tuple[Case, str]] = {
+# once bugs outside the loaders (docs/errors.md, "Fixed"): each case with the fix it got
+FIXED: dict[str, tuple[Case, str]] = {
     "config-nan-ants": (
         Case(["ok.txt", "--algorithm", "aco", "--config", "{tmp}/c.toml"], InvalidParameter, ["ants"],
              {"ok.txt": OPEN, "c.toml": "ants = nan\n"}, api=_plan_on(algorithm="aco", seed=1, ants=math.nan)),
@@ -270,13 +270,10 @@ BUGS: dict[str, tuple[Case, str]] = {
         "OverflowError) and raise InvalidParameter",
     ),
 }
-#: bug cases whose CLI path already works (only the API call fails)
+CASES.update({name: case for name, (case, _fix) in FIXED.items()})
+#: fixed cases that only the API can receive (the CLI parses these inputs itself)
 _CLI_OK = {"start-infinite", "algorithm-not-a-string", "robot-radius-text", "gridmap-ragged-rows",
            "gridmap-resolution-text"}
-
-
-def _xfail(reason: str):
-    return pytest.mark.xfail(strict=True, reason=reason)
 
 
 def _setup(tmp: Path, case: Case) -> list[str]:
@@ -312,13 +309,8 @@ def assert_one_line_error(code: int, out: str, err: str, words: list[str], exit_
 
 
 # -- the table, row by row -------------------------------------------------------------------
-_CLI_PARAMS = [pytest.param(name, CASES[name], id=name) for name in CASES] + [
-    pytest.param(name, case, id=name, marks=_xfail(reason))
-    for name, (case, reason) in BUGS.items() if name not in _CLI_OK
-]
-_API_PARAMS = [pytest.param(name, CASES[name], id=name) for name in CASES if CASES[name].error is not None] + [
-    pytest.param(name, case, id=name, marks=_xfail(reason)) for name, (case, reason) in BUGS.items()
-]
+_CLI_PARAMS = [pytest.param(name, CASES[name], id=name) for name in CASES if name not in _CLI_OK]
+_API_PARAMS = [pytest.param(name, CASES[name], id=name) for name in CASES if CASES[name].error is not None]
 
 
 @pytest.mark.parametrize("name, case", _CLI_PARAMS)
@@ -377,7 +369,7 @@ def test_unreachable_goal_api_found_false_or_no_path():
 
 def test_every_case_is_a_row_of_docs_errors_md():
     text = DOCS.read_text()
-    missing = [name for name in [*CASES, *BUGS] if f"`{name}`" not in text]
+    missing = [name for name in CASES if f"`{name}`" not in text]
     assert not missing, f"add these rows to docs/errors.md: {missing}"
 
 
@@ -391,8 +383,7 @@ def _tiny_machine(monkeypatch, megabytes: int) -> None:
             return megabytes * 2**20 // real("SC_PAGE_SIZE")
         return real(name)
 
-    monkeypatch.setattr(os, "sysconf", sysconf)
-    monkeypatch.setattr(_files, "physical_memory", lambda: None)  # the loader lets the map in
+    monkeypatch.setattr(os, "sysconf", sysconf)  # loaders and planners share antpath.memory
 
 
 @pytest.fixture
@@ -412,20 +403,12 @@ def test_colony_run_too_large_for_memory_is_refused(capsys, monkeypatch, open_30
         antpath.plan(GridMap(np.zeros((300, 300), dtype=bool)), algorithm=COLONY[0], seed=1)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "planner.py/exact.py: the exact planners have no memory guard (a 120 KB PNG of 10000x10000 asks "
-    "dijkstra for ~28 GB: 284 bytes per cell, killed by the OS); check n_cells x bytes per cell "
-    "against physical memory in plan() before the truth Dijkstra, as aco.colony.check_memory does"))
 def test_exact_planner_too_large_for_memory_is_refused(capsys, monkeypatch, open_300):
     _tiny_machine(monkeypatch, 8)
     code, out, err = run_cli(capsys, [str(open_300), "--algorithm", "astar"])
     assert_one_line_error(code, out, err, ["90000 cells"])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "planner.py: plan() runs the truth Dijkstra (284 bytes per cell, unguarded) before run_colony's "
-    "check_memory, so a map too large is refused only after the exact planner has allocated; "
-    "check the colony's memory before the truth"))
 def test_colony_memory_guard_comes_before_the_exact_planner(monkeypatch):
     import antpath.planner as planner
 
@@ -442,10 +425,6 @@ class _Started(Exception):
     """Raised by the iteration hook: the run began instead of being refused."""
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "aco/config.py: ants <= 1e6 and iterations <= 1e7 are each allowed, so ants=1e6 x iterations=1e6 "
-    "(1e12 ant walks) is accepted and runs for days; bound the product (e.g. ants x iterations <= 1e8 "
-    "walks) in ColonyConfig._check_ranges with a message naming it"))
 def test_huge_work_is_refused_up_front():
     def stop(view):
         raise _Started

@@ -9,6 +9,8 @@ huge declared sizes, which must be refused before anything is allocated.
 
 from __future__ import annotations
 
+import antpath.memory
+
 import importlib.util
 import io
 import os
@@ -158,7 +160,7 @@ def test_size_refused_for_the_memory_this_machine_has(tmp_path, monkeypatch):
     (tmp_path / "header.map").write_text("type octile\nheight 400\nwidth 400\nmap\n")
     names = ("m.map", "m.npy", "m.txt", "m.png", "header.map")
     assert load_map(tmp_path / "m.png").shape == (400, 400)
-    monkeypatch.setattr(_files, "physical_memory", lambda: 2**16)
+    monkeypatch.setattr(antpath.memory, "physical_memory", lambda: 2**16)
     for name in names:
         with pytest.raises(MapTooLarge) as exc:
             load_map(tmp_path / name)

@@ -23,10 +23,22 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
 
 from .grid import SQRT2, GridMap
+from .memory import gib, require
 from .metrics import count_turns, path_length
 from .result import PlanResult
 
 Cell = tuple[int, int]
+
+#: peak bytes per cell of an exact plan: the neighbour table, the sparse graph scipy
+#: builds from it and Dijkstra's arrays (measured 284 on a 512x512 map, docs/errors.md)
+BYTES_PER_CELL = 300
+
+
+def check_memory(n_cells: int) -> None:
+    """Refuse up front an exact plan the machine cannot hold (MapTooLarge, naming the size)."""
+    require(n_cells * BYTES_PER_CELL, lambda need, budget: (
+        f"the exact planner needs about {gib(need)} for {n_cells} cells ({BYTES_PER_CELL} bytes per cell) "
+        f"but {gib(budget)} is available; use a smaller map"))
 
 
 def _graph(grid: GridMap, connectivity: int, corner_cutting: bool) -> csr_matrix:

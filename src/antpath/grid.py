@@ -82,19 +82,24 @@ class GridMap:
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        blocked = np.asarray(self.blocked)
+        try:
+            blocked = np.asarray(self.blocked)
+        except (TypeError, ValueError) as exc:  # ragged rows, objects numpy cannot stack
+            raise InvalidMap(f"a grid map needs a 2-D array of 0/1 cells: {exc}") from None
         if blocked.ndim != 2:
             raise InvalidMap(f"a grid map needs a 2-D array, got {blocked.ndim}-D")
         if blocked.size == 0:
             raise InvalidMap("the map has no cells")
         if blocked.dtype != bool:
+            if blocked.dtype.kind not in "biuf":
+                raise InvalidMap(f"map cells must be 0 (free) or 1 (blocked), got {blocked.dtype} values")
             values = np.unique(blocked)
             if not np.isin(values, (0, 1)).all():
                 raise InvalidMap("map cells must be 0 (free) or 1 (blocked)")
         blocked = np.array(blocked, dtype=bool, copy=True)
         blocked.setflags(write=False)
         object.__setattr__(self, "blocked", blocked)
-        res = float(self.resolution)
+        res = _number(self.resolution, "resolution")
         if not math.isfinite(res) or res <= 0:
             raise InvalidParameter(f"resolution must be a positive number of metres per cell, got {self.resolution}")
         object.__setattr__(self, "resolution", res)
@@ -176,7 +181,10 @@ class GridMap:
         """
         if (radius_cells is None) == (radius_m is None):
             raise InvalidParameter("give the robot radius either in cells or in metres (radius_m), not both")
-        radius = radius_cells if radius_cells is not None else radius_m / self.resolution  # type: ignore[operator]
+        given = radius_cells if radius_cells is not None else radius_m
+        radius = _number(given, "robot radius")
+        if radius_cells is None:
+            radius /= self.resolution
         if not math.isfinite(radius) or radius < 0:
             raise InvalidParameter(f"robot radius must be a non-negative number, got {radius}")
         if radius == 0 or not self.blocked.any():
@@ -224,6 +232,16 @@ def _neighbour_table(blocked: np.ndarray, connectivity: int, corner_cutting: boo
     cells.setflags(write=False)
     cost.setflags(write=False)
     return NeighbourTable(cells, cost)
+
+
+def _number(value, what: str) -> float:
+    """float(value), or InvalidParameter naming ``what`` (never a raw TypeError/ValueError)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InvalidParameter(f"{what} must be a number, got {value!r}")
+    try:
+        return float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidParameter(f"{what} must be a number, got {value!r}") from None
 
 
 def move_between(a: Cell, b: Cell) -> int:

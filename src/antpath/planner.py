@@ -48,7 +48,7 @@ def _cell(value: Any, what: str) -> Cell:
         if int(r) != r or int(c) != c:
             raise ValueError
         return int(r), int(c)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise InvalidParameter(f"{what} must be a (row, col) pair of integers, got {value!r}") from None
 
 
@@ -99,9 +99,11 @@ def plan(
     start = default_start if start is None else _cell(start, "start")
     goal = default_goal if goal is None else _cell(goal, "goal")
     grid.check_endpoints(start, goal)
+    if not isinstance(algorithm, str):
+        raise InvalidParameter(f"algorithm must be a name ({', '.join(algorithm_names())}), got {algorithm!r}")
     rule = dict(connectivity=connectivity, corner_cutting=corner_cutting)
-    truth = exact.dijkstra(grid, start, goal, **rule)
     name = algorithm.lower()
+    config = None
     if name in EXACT_PLANNERS:
         if on_iteration is not None:
             raise InvalidParameter(f"{name} is exact: it has no iterations to report (on_iteration)")
@@ -109,17 +111,24 @@ def plan(
             raise InvalidParameter(
                 f"{name} is exact and takes no colony parameters (got {', '.join(sorted(parameters))})"
             )
-        result = truth if name == "dijkstra" else EXACT_PLANNERS[name](grid, start, goal, **rule)
     else:
         presets = colony_presets()
         if name not in presets:
             raise InvalidParameter(
                 f"unknown algorithm {algorithm!r}; choose one of {', '.join(algorithm_names())}"
             )
+        from .aco.colony import check_run_memory
+
+        config = presets[name].with_overrides(**parameters)
+        check_run_memory(grid, config)  # before the truth: refuse what cannot run at all
+    exact.check_memory(grid.n_cells)
+    truth = exact.dijkstra(grid, start, goal, **rule)
+    if config is None:
+        result = truth if name == "dijkstra" else EXACT_PLANNERS[name](grid, start, goal, **rule)
+    else:
         from .aco.colony import run_colony
 
-        result = run_colony(grid, start, goal, presets[name], seed=seed, rule=rule,
-                            on_iteration=on_iteration, **parameters)
+        result = run_colony(grid, start, goal, config, seed=seed, rule=rule, on_iteration=on_iteration)
     result.optimal_length = truth.length if truth.found else None
     if not truth.found and raise_on_no_path:
         raise NoPath(f"no path joins start {start} and goal {goal} on this map")

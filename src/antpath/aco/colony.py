@@ -19,16 +19,16 @@ Examples
 from __future__ import annotations
 
 import math
-import os
 import time
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..errors import InvalidParameter, MapTooLarge
+from ..errors import InvalidParameter
 from ..exact import octile
 from ..grid import GridMap
+from ..memory import MEMORY_FRACTION, gib, require
 from ..metrics import count_turns, path_length
 from ..result import PlanResult
 from . import kernel
@@ -87,19 +87,19 @@ def seed_state(seed: int) -> np.ndarray:
 
 
 def check_memory(n_cells: int, ants: int, max_steps: int) -> int:
-    """Refuse up front a run that cannot fit in physical memory; return its bytes."""
+    """Refuse up front a run that cannot fit in memory; return its bytes."""
     need = n_cells * BYTES_PER_CELL + ants * (max_steps + 1) * BYTES_PER_WALK_SLOT
-    try:
-        available = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
-        return need
-    if need > 0.8 * available:
-        raise MapTooLarge(
-            f"this run needs about {need / 2**30:.1f} GiB ({n_cells} cells x {BYTES_PER_CELL} bytes "
-            f"+ {ants} ants x {max_steps + 1} walk slots x {BYTES_PER_WALK_SLOT} bytes) but the machine "
-            f"has {available / 2**30:.1f} GiB; use a smaller map, fewer ants or a max_steps bound"
-        )
+    require(need, lambda need, budget: (
+        f"this run needs about {gib(need)} ({n_cells} cells x {BYTES_PER_CELL} bytes "
+        f"+ {ants} ants x {max_steps + 1} walk slots x {BYTES_PER_WALK_SLOT} bytes) but the machine "
+        f"has {gib(budget / MEMORY_FRACTION)}; use a smaller map, fewer ants or a max_steps bound"))
     return need
+
+
+def check_run_memory(grid: GridMap, config: ColonyConfig) -> int:
+    """:func:`check_memory` for a run of ``config`` on ``grid`` (called before anything else)."""
+    max_steps = config.max_steps or int((~grid.blocked).sum())
+    return check_memory(grid.n_cells, config.ants, max_steps)
 
 
 def _rules(config: ColonyConfig, weaken_after: int):
@@ -194,7 +194,7 @@ def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int
     n_cells = grid.n_cells
     n_free = int((~grid.blocked).sum())
     max_steps = config.max_steps or n_free
-    check_memory(n_cells, config.ants, max_steps)
+    check_run_memory(grid, config)
     s, g = grid.index(start), grid.index(goal)
     if s == g:
         return _already_there(grid, start, config, seed, time.perf_counter() - t0)

@@ -28,6 +28,8 @@ from ..errors import InvalidParameter
 from .heuristic import DIRECTION_READINGS, DISTANCES
 
 EVAPORATIONS = ("fixed", "adaptive")
+#: the most ant walks one run may ask for (at ~1-30 us a walk: minutes to hours)
+MAX_WALKS = 100_000_000
 STAGE2_READINGS = ("printed", "n_over_ntb", "ntb_over_n")
 DEPOSITS = ("all", "ranked", "acs", "mmas")
 
@@ -85,16 +87,14 @@ class ColonyConfig:
     def __post_init__(self) -> None:
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.type in ("int",):
-                if isinstance(value, bool) or not isinstance(value, (int, float)) or value != int(value):
-                    raise InvalidParameter(f"{f.name} must be a whole number, got {value!r}")
-                object.__setattr__(self, f.name, int(value))
-            elif f.type in ("float",):
-                if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                    raise InvalidParameter(f"{f.name} must be a finite number, got {value!r}")
-                object.__setattr__(self, f.name, float(value))
-            elif f.type in ("bool",) and not isinstance(value, bool):
+            if f.type == "int":
+                object.__setattr__(self, f.name, _whole(f.name, value))
+            elif f.type == "float":
+                object.__setattr__(self, f.name, _finite(f.name, value))
+            elif f.type == "bool" and not isinstance(value, bool):
                 raise InvalidParameter(f"{f.name} must be true or false, got {value!r}")
+            elif f.type == "str" and not isinstance(value, str):
+                raise InvalidParameter(f"{f.name} must be text, got {value!r}")
         self._check_ranges()
 
     def _check_ranges(self) -> None:
@@ -106,6 +106,9 @@ class ColonyConfig:
         need(self.ants <= 1_000_000, f"ants must be at most 1,000,000, got {self.ants}")
         need(self.iterations >= 1, f"iterations must be a whole number >= 1, got {self.iterations}")
         need(self.iterations <= 10_000_000, f"iterations must be at most 10,000,000, got {self.iterations}")
+        need(self.ants * self.iterations <= MAX_WALKS,
+             f"ants x iterations must be at most {MAX_WALKS:,} ant walks (hours of work), got "
+             f"{self.ants:,} x {self.iterations:,}; use fewer ants or iterations")
         need(self.alpha >= 0, f"alpha must be >= 0, got {self.alpha}")
         need(self.beta >= 0, f"beta must be >= 0, got {self.beta}")
         need(self.q > 0, f"q (pheromone intensity Q) must be > 0, got {self.q}")
@@ -131,3 +134,25 @@ class ColonyConfig:
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
+
+
+def _finite(name: str, value: Any) -> float:
+    """A finite float, or InvalidParameter (never a raw ValueError or OverflowError)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InvalidParameter(f"{name} must be a finite number, got {value!r}")
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        raise InvalidParameter(f"{name} must be a finite number, got {value!r:.40}")
+    return number
+
+
+def _whole(name: str, value: Any) -> int:
+    """A whole number, or InvalidParameter (nan, inf and 2.5 included)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InvalidParameter(f"{name} must be a whole number, got {value!r}")
+    if isinstance(value, float) and (not math.isfinite(value) or value != int(value)):
+        raise InvalidParameter(f"{name} must be a whole number, got {value!r}")
+    return int(value)

@@ -16,31 +16,13 @@ import stat
 from pathlib import Path
 
 from ..errors import InvalidMap, InvalidParameter, MapNotFound, MapTooLarge
+from ..memory import MEMORY_FRACTION, memory_budget
+from ..memory import gib as _gib
 
 #: the most cells a map may have: the neighbour table holds cell indices as int32
 MAX_CELLS = 2**31 - 1
 #: the most bytes read from a pipe or device (its size is not known beforehand)
 MAX_STREAM_BYTES = 256 * 2**20
-#: fraction of physical memory a loader may plan to use (as the colony's check_memory)
-MEMORY_FRACTION = 0.8
-
-
-def physical_memory() -> int | None:
-    """Bytes of physical memory, or None where the OS does not say."""
-    try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
-    except (ValueError, OSError, AttributeError):  # pragma: no cover - non-POSIX
-        return None
-
-
-def memory_budget() -> float:
-    """Bytes a loader may use: 80 % of physical memory (infinite where unknown)."""
-    total = physical_memory()
-    return float("inf") if total is None else MEMORY_FRACTION * total
-
-
-def _gib(n: float) -> str:
-    return f"{n / 2**30:.1f} GiB"
 
 
 def check_cells(height: int, width: int, source: str, bytes_per_cell: float) -> None:
