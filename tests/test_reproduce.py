@@ -10,7 +10,7 @@ import antpath
 from antpath.cli import main
 from antpath.experiments.paper import paper_row
 from antpath.experiments.report import Summary, median_seed_row
-from antpath.experiments.reproduce import ablation_variants, reproduce
+from antpath.experiments.reproduce import ALGORITHMS, ablation_variants, reproduce
 from antpath.experiments.stats import compare, holm
 from antpath.runner import DASK_MISSING, comparable, read_rows
 
@@ -35,9 +35,9 @@ def test_quick_writes_every_file(quick):
 def test_quick_csv_has_one_row_per_run_at_the_exact_optimum(quick):
     _, out = quick
     rows = read_rows(out / "runs.csv")
-    assert len(rows) == 2 * 4 * 5
+    assert len(rows) == 2 * len(ALGORITHMS) * 5
     assert {(r["map"], r["algorithm"], r["seed"]) for r in rows} == {
-        (m, a, str(s)) for m in ("demo20", "demo30") for a in ("aco", "acs", "tiaco", "mmas") for s in range(1, 6)}
+        (m, a, str(s)) for m in ("demo20", "demo30") for a in ALGORITHMS for s in range(1, 6)}
     optimum = {m: antpath.plan(antpath.load_map(m), algorithm="dijkstra").length for m in ("demo20", "demo30")}
     for r in rows:
         assert float(r["optimal_length"]) == pytest.approx(optimum[r["map"]], abs=1e-9)
@@ -74,7 +74,8 @@ def test_existing_results_are_kept_unless_resumed(quick, capsys):
     assert err.startswith("antpath: error: ") and "--resume" in err and err.count("\n") == 1
     assert (out / "runs.csv").read_bytes() == before
     assert main(["reproduce", "--quick", "--out", str(out), "--no-progress", "--resume"]) == 0
-    assert "0 runs, 80 kept from before" in capsys.readouterr().out
+    kept = 2 * len(ALGORITHMS) * 5 + 2 * 4 * 5  # main runs + quick ablation
+    assert f"0 runs, {kept} kept from before" in capsys.readouterr().out
     assert (out / "runs.csv").read_bytes() == before
 
 

@@ -28,7 +28,7 @@ from .benchmark.scenarios import parse_buckets
 from .errors import EXIT_FOUND, InvalidParameter
 from .runner import read_rows, run_campaign
 
-DEFAULT_ALGORITHMS = "astar,aco,tiaco,acs,mmas"
+DEFAULT_ALGORITHMS = "astar,aco,tiaco,tiaco-step,acs,mmas"
 DEFAULT_OUT = "antpath-out/bench"
 
 DESCRIPTION = """\

@@ -48,7 +48,7 @@ def add_reproduce_parser(subparsers: Any) -> None:
     p.add_argument("--maps", type=_names, metavar="MAP,...",
                    help="maps: bundled names or files (default: demo20,demo30)")
     p.add_argument("--algorithms", type=_names, metavar="NAME,...",
-                   help="colony presets (default: aco,acs,tiaco,mmas)")
+                   help="colony presets (default: aco,acs,tiaco,tiaco-step,mmas)")
     p.add_argument("--seeds", type=int, metavar="N", help="seeds 1..N per algorithm and map (default 30; --quick: 5)")
     p.add_argument("--jobs", type=int, default=1, metavar="N",
                    help="local worker processes (default 1; 0 = one per CPU core)")

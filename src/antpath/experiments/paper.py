@@ -43,6 +43,7 @@ LABELS = {
     "aco": "basic ACO (aco)",
     "acs": "ACS (acs), standing in for L[9]-IACO",
     "tiaco": "T-IACO (tiaco)",
+    "tiaco-step": "T-IACO variant (tiaco-step: step-length d, fixed rho 0.1), not the paper's",
     "mmas": "MMAS (mmas), no paper row",
 }
 

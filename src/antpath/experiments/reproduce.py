@@ -30,7 +30,7 @@ from ..runner import CampaignSummary, RunSpec, load_cached, plan_spec, read_rows
 from . import report
 
 DEFAULT_MAPS = ("demo20", "demo30")
-ALGORITHMS = ("aco", "acs", "tiaco", "mmas")
+ALGORITHMS = ("aco", "acs", "tiaco", "tiaco-step", "mmas")
 DEFAULT_SEEDS = 30
 QUICK_SEEDS = 5
 DEFAULT_OUT = Path("antpath-out") / "reproduce"
