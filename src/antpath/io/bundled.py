@@ -1,4 +1,13 @@
-"""Maps shipped with antpath (``src/antpath/data/<name>.txt``), usable wherever a path is."""
+"""Maps shipped with antpath (``src/antpath/data/<name>.txt``), usable wherever a path is.
+
+Examples
+--------
+>>> from antpath.io.bundled import bundled_names, bundled_path
+>>> bundled_names()
+['demo20', 'demo30']
+>>> bundled_path("demo20").name
+'demo20.txt'
+"""
 
 from __future__ import annotations
 

@@ -8,6 +8,16 @@ Maps are written as black (0) obstacles on white (255).
 Only PNG, PGM/PPM/PBM, BMP and JPEG content is decoded, whatever the extension says:
 pillow would otherwise try every format it knows (EPS even runs Ghostscript). The
 image's declared size is checked against memory before its pixels are decoded.
+
+Examples
+--------
+>>> import tempfile, pathlib, numpy as np
+>>> from antpath.grid import GridMap
+>>> from antpath.io.image import load_image, save_image
+>>> path = pathlib.Path(tempfile.mkdtemp()) / "room.png"
+>>> save_image(GridMap(np.eye(3, dtype=bool)), path)      # black obstacles on white
+>>> load_image(path).blocked.astype(int).tolist()
+[[1, 0, 0], [0, 1, 0], [0, 0, 1]]
 """
 
 from __future__ import annotations

@@ -1,4 +1,14 @@
-"""NumPy ``.npy`` maps: a 2-D array of 0/1 numbers or booleans, True / 1 blocked."""
+"""NumPy ``.npy`` maps: a 2-D array of 0/1 numbers or booleans, True / 1 blocked.
+
+Examples
+--------
+>>> import tempfile, pathlib, numpy as np
+>>> from antpath.io.npy import load_npy
+>>> path = pathlib.Path(tempfile.mkdtemp()) / "room.npy"
+>>> np.save(path, np.array([[0, 1], [0, 0]]))
+>>> load_npy(path).blocked.tolist()
+[[False, True], [False, False]]
+"""
 
 from __future__ import annotations
 

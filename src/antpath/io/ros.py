@@ -23,6 +23,17 @@ cost; antpath's grid is binary, so that band follows the unknown rule too. In ``
 mode the value *is* the occupancy in percent: ``p = v / 100`` for ``v <= 100`` with the
 same thresholds, and values above 100 (255 is ROS's -1) are unknown; ``negate`` does
 not apply. Unknown cells are blocked unless ``unknown_as_free=True``.
+
+Examples
+--------
+>>> import tempfile, pathlib, numpy as np
+>>> from antpath.grid import GridMap
+>>> from antpath.io.ros import load_ros, save_ros
+>>> path = pathlib.Path(tempfile.mkdtemp()) / "office.yaml"
+>>> save_ros(GridMap(np.eye(2, dtype=bool), resolution=0.05, origin=(1.0, 2.0)), path)
+>>> grid = load_ros(path)
+>>> grid.blocked.tolist(), grid.resolution, grid.origin
+([[True, False], [False, True]], 0.05, (1.0, 2.0))
 """
 
 from __future__ import annotations
