@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from antpath.aco import kernel, reference
+from antpath.aco import reference
 from antpath.aco.colony import seed_state
 from antpath.aco.pheromone import Pheromone
 from antpath.aco.heuristic import (

@@ -25,7 +25,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from antpath.errors import AntpathError, InvalidMap, MapTooLarge
-from antpath.io import _files, load_map, read_scen
+from antpath.io import load_map, read_scen
 
 _FUZZ_PATH = Path(__file__).resolve().parents[1] / "benchmarks" / "fuzz.py"
 _spec = importlib.util.spec_from_file_location("antpath_benchmarks_fuzz", _FUZZ_PATH)

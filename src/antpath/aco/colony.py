@@ -194,7 +194,7 @@ def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int
     n_cells = grid.n_cells
     n_free = int((~grid.blocked).sum())
     max_steps = config.max_steps or n_free
-    check_run_memory(grid, config)
+    check_memory(n_cells, config.ants, max_steps)
     s, g = grid.index(start), grid.index(goal)
     if s == g:
         return _already_there(grid, start, config, seed, time.perf_counter() - t0)

@@ -375,8 +375,8 @@ def render(
             lines += [
                 f"![best paths on {name}]({files['paths']})",
                 "",
-                f"Best path of the median-quality seed of each algorithm (seeds ranked by length, "
-                f"then first-best iteration).",
+                "Best path of the median-quality seed of each algorithm (seeds ranked by length, "
+                "then first-best iteration).",
                 "",
                 f"![convergence on {name}]({files['convergence']})",
                 "",
