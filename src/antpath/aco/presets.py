@@ -12,7 +12,7 @@
 - ``tiaco-step``: not the paper's default reading but a named variant of it (see
   docs/tiaco-yonlux.md): d in formula 4 is the step length i -> j (the paper's printed
   d_ij) and rho is fixed at 0.1; directional factor and high-quality update as ``tiaco``.
-  It reaches the optimum of yonlux_30x30 in 78 of 80 seeds where ``tiaco`` reaches 12.
+  It reaches the optimum of yonlux_30x30 in 78 of seeds 0-79 where ``tiaco`` reaches 12.
 
 All take Table 1's ants, iterations, alpha, beta and Q; ACS and MMAS set tau_0
 automatically (``initial_pheromone=0``) because their updates assume a tau_0 on the scale
