@@ -8,7 +8,7 @@ from PIL import Image
 
 import antpath
 import antpath.metrics
-from antpath.animation import colony_frames, save_animation
+from antpath.viz.animation import colony_frames, save_animation
 from antpath.cli import main
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 import antpath.cli as cli
-from antpath.benchmark import (
+from antpath.experiments.bench import (
     bench_specs,
     budget_iterations,
     collect,
@@ -23,12 +23,12 @@ from antpath.benchmark import (
     summarize,
     variants,
 )
-from antpath.benchmark.report import disagreements, length_quarter
-from antpath.benchmark.runs import PROBE_ITERATIONS
-from antpath.benchmark.scenarios import parse_buckets, spread
+from antpath.experiments.bench.report import disagreements, length_quarter
+from antpath.experiments.bench.runs import PROBE_ITERATIONS
+from antpath.experiments.bench.scenarios import parse_buckets, spread
 from antpath.errors import InvalidParameter, MapNotFound
 from antpath.io.movingai import Scenario
-from antpath.runner import read_rows
+from antpath.experiments.campaign import read_rows
 
 SQRT2 = math.sqrt(2.0)
 

@@ -7,7 +7,7 @@ import pytest
 from matplotlib.colors import LogNorm
 
 import antpath
-from antpath.figures import convergence_figure, path_figure, pheromone_figure, pheromone_per_cell
+from antpath.viz.figures import convergence_figure, path_figure, pheromone_figure, pheromone_per_cell
 
 
 @pytest.fixture(scope="module")

@@ -19,7 +19,7 @@ import numpy as np
 import antpath
 from antpath.cli import main
 from antpath.grid import GridMap
-from antpath.runner import read_rows
+from antpath.experiments.campaign import read_rows
 
 
 def kill_when_rows(argv: list[str], csv: Path, rows: int) -> None:

@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from antpath.runner import (
+from antpath.experiments.campaign import (
     DASK_MISSING,
     CampaignError,
     Progress,
@@ -122,7 +122,7 @@ def test_trim_of_a_half_header(tmp_path):
 
 KILL_SCRIPT = """
 import sys
-from antpath.runner import RunSpec, run_campaign
+from antpath.experiments.campaign import RunSpec, run_campaign
 specs = [RunSpec("demo30", "aco", seed=s, params={"ants": 20, "iterations": 30}) for s in range(400)]
 run_campaign(specs, sys.argv[1], jobs=int(sys.argv[2]), resume=True, progress=False)
 """

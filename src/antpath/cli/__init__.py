@@ -34,14 +34,14 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, NoReturn
 
-from . import __version__
-from .errors import EXIT_BAD_INPUT, EXIT_FOUND, EXIT_NO_PATH, AntpathError, InvalidParameter
-from .grid import GridMap
-from .io import load_map
-from .planner import algorithm_names, colony_presets, plan
-from .result import PlanResult
-from .cli_reproduce import add_reproduce_parser
-from .cli_bench import add_bench_parser
+from .. import __version__
+from ..errors import EXIT_BAD_INPUT, EXIT_FOUND, EXIT_NO_PATH, AntpathError, InvalidParameter
+from ..grid import GridMap
+from ..io import load_map
+from ..planner import algorithm_names, colony_presets, plan
+from ..result import PlanResult
+from .reproduce import add_reproduce_parser
+from .bench import add_bench_parser
 
 PROG = "antpath"
 EXIT_INTERRUPTED = 130
@@ -81,9 +81,9 @@ def _colony_cli() -> ModuleType | None:
     inside it is a bug and propagates.
     """
     try:
-        return importlib.import_module("antpath.aco.cli_options")
+        return importlib.import_module("antpath.cli.colony_options")
     except ModuleNotFoundError as exc:
-        if exc.name in ("antpath.aco", "antpath.aco.cli_options"):
+        if exc.name in ("antpath.aco", "antpath.cli.colony_options"):
             return None
         raise
 
@@ -187,7 +187,7 @@ def _colony_parameters(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _check_plot_target(path: str) -> None:
-    from .plotting import supported_formats
+    from ..viz.paths import supported_formats
 
     suffix = Path(path).suffix.lower().lstrip(".")
     formats = supported_formats()
@@ -250,7 +250,7 @@ def run_plan(args: argparse.Namespace) -> int:
     if args.plot is not None:
         _check_plot_target(args.plot)
     if args.animate is not None:
-        from .animation import check_target
+        from ..viz.animation import check_target
 
         check_target(args.animate, args.algorithm)
     original = load_map(args.map, threshold=args.threshold, unknown_as_free=args.unknown_as_free)
@@ -277,7 +277,7 @@ def run_plan(args: argparse.Namespace) -> int:
         results.append(plan(grid, start, goal, algorithm=name, seed=seed, **rule, **params))
 
     if args.plot is not None:
-        from .plotting import save_path_figure
+        from ..viz.paths import save_path_figure
 
         try:
             save_path_figure(
@@ -289,7 +289,7 @@ def run_plan(args: argparse.Namespace) -> int:
             raise PlotWriteError(f"cannot write plot {args.plot}: {exc.strerror or exc}") from None
 
     if args.animate is not None:
-        from .animation import write_for_cli
+        from ..viz.animation import write_for_cli
 
         write_for_cli(grid, args.animate, start, goal, algorithm=args.algorithm, seed=seed, **rule, **colony_params)
 

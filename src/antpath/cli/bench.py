@@ -1,6 +1,6 @@
 """``antpath bench``: planners over MovingAI scenarios, gap to the exact optimum.
 
-A thin layer over :mod:`antpath.benchmark` and :func:`antpath.runner.run_campaign`:
+A thin layer over :mod:`antpath.experiments.bench` and :func:`antpath.experiments.campaign.run_campaign`:
 parse the options, sample the problems, run the campaign, write ``bench.md``, warn on
 stderr about every published optimum that is not ours.
 
@@ -20,13 +20,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .aco.cli_options import add_colony_arguments, colony_parameters
-from .benchmark import bench_row, bench_specs, collect, disagreements, format_report, summarize, variants
-from .benchmark.report import summary_table
-from .benchmark.runs import REMEDIES
-from .benchmark.scenarios import parse_buckets
-from .errors import EXIT_FOUND, InvalidParameter
-from .runner import read_rows, run_campaign
+from .colony_options import add_colony_arguments, colony_parameters
+from ..experiments.bench import bench_row, bench_specs, collect, disagreements, format_report, summarize, variants
+from ..experiments.bench.report import summary_table
+from ..experiments.bench.runs import REMEDIES
+from ..experiments.bench.scenarios import parse_buckets
+from ..errors import EXIT_FOUND, InvalidParameter
+from ..experiments.campaign import read_rows, run_campaign
 
 DEFAULT_ALGORITHMS = "astar,aco,tiaco,tiaco-step,acs,mmas"
 DEFAULT_OUT = "antpath-out/bench"

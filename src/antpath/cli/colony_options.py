@@ -9,7 +9,7 @@ each improvement of ``tiaco``: ``--no-directional``, ``--no-adaptive-rho``,
 Examples
 --------
 >>> import argparse
->>> from antpath.aco.cli_options import add_colony_arguments, colony_parameters
+>>> from antpath.cli.colony_options import add_colony_arguments, colony_parameters
 >>> parser = argparse.ArgumentParser()
 >>> add_colony_arguments(parser)
 >>> colony_parameters(parser.parse_args(["--ants", "20", "--no-adaptive-rho"]))
@@ -25,8 +25,8 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidParameter
-from .config import DEPOSITS, EVAPORATIONS, STAGE2_READINGS, ColonyConfig
-from .heuristic import DIRECTION_READINGS, DISTANCES
+from ..aco.config import DEPOSITS, EVAPORATIONS, STAGE2_READINGS, ColonyConfig
+from ..aco.heuristic import DIRECTION_READINGS, DISTANCES
 
 if sys.version_info >= (3, 11):
     import tomllib

@@ -1,6 +1,6 @@
 """``antpath reproduce``: the paper's experiments over many seeds, as a report.
 
-A thin layer over :func:`antpath.experiments.reproduce.reproduce`: it parses the
+A thin layer over :func:`antpath.experiments.paper.reproduce.reproduce`: it parses the
 options, runs it and prints where the report went.
 
 Examples
@@ -16,7 +16,7 @@ import argparse
 import os
 from typing import Any
 
-from .errors import EXIT_FOUND, InvalidParameter
+from ..errors import EXIT_FOUND, InvalidParameter
 
 DESCRIPTION = """\
 Reproduce the paper's experiments honestly: every algorithm on every map over many
@@ -65,7 +65,7 @@ def add_reproduce_parser(subparsers: Any) -> None:
 
 
 def run_reproduce(args: argparse.Namespace) -> int:
-    from .experiments.reproduce import ALGORITHMS, DEFAULT_MAPS, DEFAULT_SEEDS, QUICK_SEEDS, reproduce
+    from ..experiments.paper.reproduce import ALGORITHMS, DEFAULT_MAPS, DEFAULT_SEEDS, QUICK_SEEDS, reproduce
 
     if args.resume and args.overwrite:
         raise InvalidParameter("--resume and --overwrite contradict each other; pick one")

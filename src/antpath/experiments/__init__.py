@@ -1,7 +1,8 @@
-"""The paper's experiments, reproduced over many seeds: specs, statistics, report.
+"""Experiments: many runs of the planners, kept in resumable CSVs and reported with statistics.
 
-- :mod:`.reproduce`: which runs (maps x algorithms x seeds, the ablation) and running them.
-- :mod:`.paper`: the paper's own numbers (Tables 2 and 3), to print beside ours.
-- :mod:`.stats`: one-sided Mann-Whitney tests with effect sizes and a plain verdict.
-- :mod:`.report`: tables, figures and ``report.md``, read from the campaign CSVs only.
+- :mod:`.campaign`: the runner (processes or dask, kill-safe appended CSV, resume, progress).
+- :mod:`.rows`: CSV-row helpers shared by every campaign kind.
+- :mod:`.stats`: one-sided Mann-Whitney tests with effect sizes, Holm correction, verdicts.
+- :mod:`.paper`: the paper's experiments (``antpath reproduce``).
+- :mod:`.bench`: MovingAI scenario benchmarks (``antpath bench``).
 """

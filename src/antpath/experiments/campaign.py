@@ -11,7 +11,7 @@ the same whatever the number of workers or the scheduler.
 Examples
 --------
 >>> import tempfile, pathlib
->>> from antpath.runner import RunSpec, run_campaign, read_rows
+>>> from antpath.experiments.campaign import RunSpec, run_campaign, read_rows
 >>> specs = [RunSpec("demo20", "tiaco", seed=s, params={"iterations": 5}) for s in (1, 2)]
 >>> out = pathlib.Path(tempfile.mkdtemp()) / "runs.csv"
 >>> run_campaign(specs, out, progress=False).ran
@@ -37,9 +37,9 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, TextIO
 
-from .errors import AntpathError
-from .grid import GridMap
-from .result import PlanResult
+from ..errors import AntpathError
+from ..grid import GridMap
+from ..result import PlanResult
 
 Cell = tuple[int, int]
 
@@ -123,7 +123,7 @@ def load_cached(map_ref: str) -> GridMap:
     """:func:`antpath.load_map`, remembered per process (maps are immutable)."""
     grid = _MAPS.get(map_ref)
     if grid is None:
-        from .io import load_map
+        from ..io import load_map
 
         grid = _MAPS[map_ref] = load_map(map_ref)
     return grid
@@ -131,7 +131,7 @@ def load_cached(map_ref: str) -> GridMap:
 
 def plan_spec(spec: RunSpec) -> PlanResult:
     """Run one spec and return the full result (path, history, pheromone)."""
-    from .planner import plan
+    from ..planner import plan
 
     grid = load_cached(spec.map)
     return plan(grid, spec.start, spec.goal, algorithm=spec.algorithm, seed=spec.seed, **spec.parameters)
@@ -146,7 +146,7 @@ def _json(values: Sequence[Any] | None) -> str:
 
 
 def _config_fields() -> list[str]:
-    from .aco.config import ColonyConfig
+    from ..aco.config import ColonyConfig
 
     return [f.name for f in fields(ColonyConfig) if f.name != "label"]
 

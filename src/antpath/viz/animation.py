@@ -8,7 +8,7 @@ holds the watched and the unwatched run equal), so every frame is exact for ever
 Examples
 --------
 >>> import antpath
->>> from antpath.animation import colony_frames
+>>> from antpath.viz.animation import colony_frames
 >>> grid = antpath.load_map("demo20")
 >>> frames = colony_frames(grid, algorithm="tiaco", seed=1, ants=10, iterations=4)
 >>> [f.iteration for f in frames]
@@ -25,10 +25,10 @@ from typing import Any
 
 import numpy as np
 
-from .errors import AntpathError, InvalidParameter
-from .grid import GridMap
-from .metrics import count_turns, path_length
-from .result import PlanResult
+from ..errors import AntpathError, InvalidParameter
+from ..grid import GridMap
+from ..metrics import count_turns, path_length
+from ..result import PlanResult
 
 Cell = tuple[int, int]
 
@@ -55,7 +55,7 @@ def colony_frames(
     """One frame per ``every`` iterations (and the first and last), from one run."""
     import dataclasses
 
-    from .planner import colony_presets, plan
+    from ..planner import colony_presets, plan
 
     if algorithm not in colony_presets():
         raise ValueError(f"{algorithm} is not a colony planner: there is nothing to animate")
@@ -189,7 +189,7 @@ class AnimationWriteError(AntpathError):
 
 def check_target(path: str, algorithm: str) -> None:
     """Refuse up front what ``antpath plan --animate`` cannot do (before any run)."""
-    from .planner import colony_presets
+    from ..planner import colony_presets
 
     if not str(path).lower().endswith(".gif"):
         raise InvalidParameter(f"--animate {path}: the animation is a GIF; name the file FILE.gif")

@@ -1,6 +1,6 @@
 """Experiment figures: convergence curves, pheromone heat maps, best-path panels.
 
-Like :mod:`antpath.plotting`, these only read results (histories, paths, final
+Like :mod:`antpath.viz.paths`, these only read results (histories, paths, final
 pheromone) and draw on matplotlib's Agg canvas, so they work headless; planners never
 import them.
 
@@ -14,7 +14,7 @@ import them.
 Examples
 --------
 >>> import numpy as np, tempfile, pathlib
->>> from antpath.figures import convergence_figure
+>>> from antpath.viz.figures import convergence_figure
 >>> curves = {"aco": np.array([[50, 47, 46], [49, 49, 46]]), "tiaco": np.array([[47, 46, 46]])}
 >>> out = pathlib.Path(tempfile.mkdtemp()) / "conv.png"
 >>> fig = convergence_figure(curves, optimum=45.7, path=out)
@@ -33,9 +33,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 
-from .grid import GridMap
-from .plotting import plot_path
-from .result import PlanResult
+from ..grid import GridMap
+from .paths import plot_path
+from ..result import PlanResult
 
 _PANEL_INCHES = 3.2
 #: small PNGs: these figures are committed to the repository

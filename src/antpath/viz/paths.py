@@ -7,7 +7,7 @@ machine and leaves no global figure state behind.
 Examples
 --------
 >>> import numpy as np, antpath
->>> from antpath.plotting import plot_path
+>>> from antpath.viz.paths import plot_path
 >>> grid = antpath.GridMap(np.zeros((5, 5), dtype=bool))
 >>> ax = plot_path(grid, antpath.plan(grid, algorithm="astar"))
 >>> ax.get_title()
@@ -26,8 +26,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 
-from .grid import GridMap
-from .result import PlanResult
+from ..grid import GridMap
+from ..result import PlanResult
 
 # free, grown by the robot radius, blocked
 _MAP_COLOURS = ListedColormap(["white", "#b0b0b0", "black"])

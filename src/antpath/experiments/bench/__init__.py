@@ -7,8 +7,8 @@
   a published optimum against ours.
 - :mod:`.report`: ``bench.md``, read from the CSV rows only.
 
-``antpath bench`` (:mod:`antpath.cli_bench`) is a thin layer over these; the runs go
-through the shared campaign runner (:mod:`antpath.runner`), so they are parallel,
+``antpath bench`` (:mod:`antpath.cli.bench`) is a thin layer over these; the runs go
+through the shared campaign runner (:mod:`antpath.experiments.campaign`), so they are parallel,
 resumable and can run on dask.
 """
 

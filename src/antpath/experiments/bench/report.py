@@ -1,6 +1,6 @@
 """``bench.md``: success, gap, time and deadlocks per map and variant, from the CSV rows only.
 
-Rows are the strings :func:`antpath.runner.read_rows` returns. A run *succeeds* when it
+Rows are the strings :func:`antpath.experiments.campaign.read_rows` returns. A run *succeeds* when it
 found a path; the gap statistics are over the successful runs (a run without a path has
 no length to compare), so read them beside the success rate. The deadlock share of a
 colony run is the fraction of its ant walks that ended stuck (every neighbour already
@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..planner import algorithm_names
+from ...planner import algorithm_names
 from .runs import ABSOLUTE_TOLERANCE, BACKTRACK_SUFFIX, RELATIVE_TOLERANCE
 
 Rows = Sequence[Mapping[str, str]]

@@ -1,4 +1,4 @@
-"""The benchmark's runs: one :class:`~antpath.runner.RunSpec` per problem, variant and seed.
+"""The benchmark's runs: one :class:`~antpath.experiments.campaign.RunSpec` per problem, variant and seed.
 
 A *variant* is a planner under a label: ``astar``, ``tiaco``, or ``tiaco+backtrack``
 (the same preset with ``backtrack=True``, the remedy for ants that deadlock in mazes and
@@ -31,10 +31,10 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any, NamedTuple
 
-from ..errors import InvalidParameter
-from ..planner import algorithm_names, colony_presets
-from ..result import PlanResult
-from ..runner import RunSpec, plan_spec, result_row
+from ...errors import InvalidParameter
+from ...planner import algorithm_names, colony_presets
+from ...result import PlanResult
+from ..campaign import RunSpec, plan_spec, result_row
 from .scenarios import BenchScenario
 
 #: iterations of the timing probe behind --budget-seconds: enough to time a few hundred

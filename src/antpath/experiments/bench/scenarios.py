@@ -24,8 +24,8 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import NamedTuple
 
-from ..errors import InvalidParameter, MapNotFound
-from ..io.movingai import Scenario, read_scen, scen_map_path
+from ...errors import InvalidParameter, MapNotFound
+from ...io.movingai import Scenario, read_scen, scen_map_path
 
 
 class BenchScenario(NamedTuple):

@@ -5,7 +5,7 @@ printed beside our distributions, labelled as the paper's, never mixed into them
 
 Examples
 --------
->>> from antpath.experiments.paper import paper_row
+>>> from antpath.experiments.paper.numbers import paper_row
 >>> paper_row("30x30", "tiaco")
 PaperRow(row='T-IACO', best_length=45.698, first_iteration=11, matlab_seconds=33.509)
 >>> paper_row("30x30", "mmas") is None

@@ -6,7 +6,7 @@ here plans.
 
 Examples
 --------
->>> from antpath.experiments.report import Summary
+>>> from antpath.experiments.paper.report import Summary
 >>> s = Summary.of([{"length": "31.5", "optimal_length": "31.5", "first_best_iteration": "7",
 ...                  "turns": "4", "seconds": "0.006", "found": "True"}])
 >>> s.hits, s.first_best_median, s.ms_median
@@ -23,10 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..grid import GridMap
-from ..result import PlanResult
-from .paper import label, paper_row
-from .stats import Comparison, compare, holm
+from ...grid import GridMap
+from ...result import PlanResult
+from .numbers import label, paper_row
+from ..stats import Comparison, compare, holm
 
 #: a length within this relative distance of the optimum counts as optimal
 OPTIMUM_TOLERANCE = 1e-9
@@ -293,7 +293,7 @@ def median_seed_row(rows: Rows) -> Mapping[str, str]:
 def write_figures(out: Path, map_ref: str, grid: GridMap, rows: Rows, algorithms: Sequence[str],
                   replays: Mapping[str, PlanResult]) -> dict[str, str]:
     """The map's three figures; returns kind -> file name (relative to ``out``)."""
-    from ..figures import convergence_figure, path_figure, pheromone_figure
+    from ...viz.figures import convergence_figure, path_figure, pheromone_figure
 
     name = map_label(map_ref)
     optimum = float(rows[0]["optimal_length"])

@@ -1,14 +1,14 @@
 """The paper's experiments over many seeds: which runs, running them, writing the report.
 
 :func:`reproduce` runs maps x algorithms x seeds (``runs.csv``) and the T-IACO ablation
-(``ablation.csv``) with :func:`antpath.runner.run_campaign`, so they run in parallel,
+(``ablation.csv``) with :func:`antpath.experiments.campaign.run_campaign`, so they run in parallel,
 resume after a kill and can go to a dask cluster; then it replays the median seed of
 each algorithm (the runs are deterministic, so the replay is the same run) for the
 path and pheromone figures, and writes ``report.md``.
 
 Examples
 --------
->>> from antpath.experiments.reproduce import main_specs
+>>> from antpath.experiments.paper.reproduce import main_specs
 >>> [s.key for s in main_specs(["demo20"], ["tiaco"], [1])]
 ['demo20|corner|corner|tiaco|1||experiment=main;variant=tiaco']
 """
@@ -22,11 +22,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..aco.config import STAGE2_READINGS
-from ..aco.presets import PRESETS, TIACO_IMPROVEMENTS
-from ..errors import InvalidParameter
-from ..result import PlanResult
-from ..runner import CampaignSummary, RunSpec, load_cached, plan_spec, read_rows, run_campaign
+from ...aco.config import STAGE2_READINGS
+from ...aco.presets import PRESETS, TIACO_IMPROVEMENTS
+from ...errors import InvalidParameter
+from ...result import PlanResult
+from ..campaign import CampaignSummary, RunSpec, load_cached, plan_spec, read_rows, run_campaign
 from . import report
 
 DEFAULT_MAPS = ("demo20", "demo30")
@@ -114,7 +114,7 @@ def reproduce(
     quick : bool
         Fewer ablation rows (the three switches only); the caller picks few seeds.
     jobs, scheduler, resume, overwrite, progress
-        Passed to :func:`antpath.runner.run_campaign`.
+        Passed to :func:`antpath.experiments.campaign.run_campaign`.
     command : str, optional
         The command line printed in the report (so it says how to regenerate it).
     """
