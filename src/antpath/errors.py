@@ -61,3 +61,11 @@ class NoPath(AntpathError):
     """No path joins start and goal under the chosen move rule."""
 
     exit_code = EXIT_NO_PATH
+
+
+class OutputExists(AntpathError, FileExistsError):
+    """An output file already exists and antpath did not write it (an input, perhaps); pass force."""
+
+
+class UnsupportedOutput(InvalidParameter):
+    """An output file's extension names no format that writer produces."""
