@@ -9,7 +9,6 @@ import pytest
 
 from antpath.aco import reference
 from antpath.aco.colony import seed_state
-from antpath.aco.pheromone import Pheromone
 from antpath.aco.heuristic import (
     GOAL_DISTANCE_FLOOR,
     PHI_AT_GOAL,
@@ -17,6 +16,7 @@ from antpath.aco.heuristic import (
     candidate_angle,
     edge_heuristic,
 )
+from antpath.aco.pheromone import Pheromone
 from antpath.aco.rules import AdaptiveEvaporation, HighQualityDeposit, rank_weights
 from antpath.grid import GridMap
 

@@ -11,16 +11,16 @@ from hypothesis import strategies as st
 
 from antpath.aco import kernel, reference
 from antpath.aco.colony import seed_state
+from antpath.aco.heuristic import edge_heuristic
+from antpath.aco.pheromone import Pheromone
 from antpath.aco.rules import (
     ACSDeposit,
     AllAntsDeposit,
-    MaxMinDeposit,
     BestWalk,
     HighQualityDeposit,
+    MaxMinDeposit,
     Walks,
 )
-from antpath.aco.heuristic import edge_heuristic
-from antpath.aco.pheromone import Pheromone
 from antpath.grid import GridMap
 
 

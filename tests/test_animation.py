@@ -8,8 +8,8 @@ from PIL import Image
 
 import antpath
 import antpath.metrics
-from antpath.viz.animation import colony_frames, save_animation
 from antpath.cli import main
+from antpath.viz.animation import colony_frames, save_animation
 
 
 @pytest.fixture(scope="module")

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 import antpath.cli as cli
+from antpath.errors import InvalidParameter, MapNotFound
 from antpath.experiments.bench import (
     bench_specs,
     budget_iterations,
@@ -26,9 +27,8 @@ from antpath.experiments.bench import (
 from antpath.experiments.bench.report import disagreements, length_quarter
 from antpath.experiments.bench.runs import PROBE_ITERATIONS
 from antpath.experiments.bench.scenarios import parse_buckets, spread
-from antpath.errors import InvalidParameter, MapNotFound
-from antpath.io.movingai import Scenario
 from antpath.experiments.campaign import read_rows
+from antpath.io.movingai import Scenario
 
 SQRT2 = math.sqrt(2.0)
 

@@ -9,8 +9,6 @@ huge declared sizes, which must be refused before anything is allocated.
 
 from __future__ import annotations
 
-import antpath.memory
-
 import importlib.util
 import io
 import os
@@ -24,6 +22,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import antpath.memory
 from antpath.errors import AntpathError, InvalidMap, MapTooLarge
 from antpath.io import load_map, read_scen
 

@@ -18,8 +18,8 @@ import numpy as np
 
 import antpath
 from antpath.cli import main
-from antpath.grid import GridMap
 from antpath.experiments.campaign import read_rows
+from antpath.grid import GridMap
 
 
 def kill_when_rows(argv: list[str], csv: Path, rows: int) -> None:

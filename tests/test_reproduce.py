@@ -8,11 +8,11 @@ import pytest
 
 import antpath
 from antpath.cli import main
+from antpath.experiments.campaign import DASK_MISSING, comparable, read_rows
 from antpath.experiments.paper.numbers import paper_row
 from antpath.experiments.paper.report import Summary, median_seed_row
 from antpath.experiments.paper.reproduce import ALGORITHMS, ablation_variants, reproduce
 from antpath.experiments.stats import compare, holm
-from antpath.experiments.campaign import DASK_MISSING, comparable, read_rows
 
 
 @pytest.fixture(scope="module")

@@ -57,6 +57,26 @@ class MapTooLarge(AntpathError, MemoryError):
     """The map would need more memory than the machine has; refused up front."""
 
 
+class UsageError(AntpathError):
+    """A command-line syntax error (unknown flag, missing value), reported as one line."""
+
+
+class OutputWriteError(AntpathError):
+    """An output file could not be written (bad directory, permissions, full disk)."""
+
+
+class PlotWriteError(OutputWriteError):
+    """The figure file could not be written."""
+
+
+class AnimationWriteError(OutputWriteError):
+    """The GIF could not be written."""
+
+
+class CampaignError(AntpathError):
+    """A campaign cannot start or continue (existing CSV, mismatched header, no dask)."""
+
+
 class NoPath(AntpathError):
     """No path joins start and goal under the chosen move rule."""
 
@@ -69,3 +89,7 @@ class OutputExists(AntpathError, FileExistsError):
 
 class UnsupportedOutput(InvalidParameter):
     """An output file's extension names no format that writer produces."""
+
+
+class InstanceTooLarge(AntpathError, ValueError):
+    """An ordering instance too large for the exact solver (clusters or table bytes); refused up front."""

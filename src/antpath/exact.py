@@ -22,12 +22,10 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
 
-from .grid import SQRT2, GridMap
+from .grid import SQRT2, Cell, GridMap
 from .memory import gib, require
 from .metrics import count_turns, path_length
 from .result import PlanResult
-
-Cell = tuple[int, int]
 
 #: peak bytes per cell of an exact plan: the neighbour table, the sparse graph scipy
 #: builds from it and Dijkstra's arrays (measured 284 on a 512x512 map, docs/errors.md)

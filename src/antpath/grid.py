@@ -167,7 +167,7 @@ class GridMap:
         return self._cache[key]
 
     # -- obstacle expansion ----------------------------------------------------------
-    def inflate(self, radius_cells: float | None = None, *, radius_m: float | None = None) -> "GridMap":
+    def inflate(self, radius_cells: float | None = None, *, radius_m: float | None = None) -> GridMap:
         """A new map with obstacles grown by the robot's radius.
 
         A free cell becomes blocked when its centre lies within the radius of a blocked

@@ -23,9 +23,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .grid import GridMap, move_between
-
-Cell = tuple[int, int]
+from .errors import InvalidParameter
+from .grid import Cell, GridMap, move_between
 
 
 def _moves(path: Sequence[Cell]) -> list[int]:
@@ -46,7 +45,7 @@ def path_length(path: Sequence[Cell]) -> float:
         elif dr == 1 and dc == 1:
             diagonal += 1
         else:
-            raise ValueError(f"cells {tuple(a)} and {tuple(b)} are not neighbours")
+            raise InvalidParameter(f"cells {tuple(a)} and {tuple(b)} are not neighbours")
     return straight + diagonal * math.sqrt(2.0)
 
 

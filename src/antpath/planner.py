@@ -17,10 +17,8 @@ from typing import Any
 
 from . import exact
 from .errors import InvalidParameter, NoPath
-from .grid import GridMap
+from .grid import Cell, GridMap
 from .result import PlanResult
-
-Cell = tuple[int, int]
 
 #: exact planners by name; colony presets are added from :mod:`antpath.aco.presets`
 EXACT_PLANNERS: dict[str, Callable[..., PlanResult]] = {

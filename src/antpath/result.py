@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-Cell = tuple[int, int]
+from .grid import Cell
 
 
 @dataclass

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import InvalidParameter
 from ..exact import octile
-from ..grid import GridMap
+from ..grid import Cell, GridMap
 from ..memory import MEMORY_FRACTION, gib, require
 from ..metrics import count_turns, path_length
 from ..result import PlanResult
@@ -44,8 +44,6 @@ from .rules import (
     MaxMinDeposit,
     Walks,
 )
-
-Cell = tuple[int, int]
 
 #: peak bytes per cell of a run, walk buffers aside: tau and eta**beta (float64 x 8), the
 #: neighbour table (int32 x 8), step costs (float64 x 8), visited stamps and epochs, and

@@ -74,7 +74,7 @@ class ColonyConfig:
     tau_floor: float = 1e-6
     max_steps: int = 0  # walk bound in moves; 0 means the number of free cells
 
-    def with_overrides(self, **overrides: Any) -> "ColonyConfig":
+    def with_overrides(self, **overrides: Any) -> ColonyConfig:
         """A copy with some fields changed, validated; unknown names are an error."""
         known = {f.name for f in fields(self)}
         unknown = sorted(set(overrides) - known)

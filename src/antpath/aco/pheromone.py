@@ -38,7 +38,7 @@ class Pheromone:
         self.now = 0  # settles recorded so far
 
     @classmethod
-    def from_array(cls, tau: np.ndarray, iterations: int) -> "Pheromone":
+    def from_array(cls, tau: np.ndarray, iterations: int) -> Pheromone:
         """A pheromone holding a given (cells x 8) array, every cell current."""
         pheromone = cls(tau.shape[0], iterations, 0.0)
         pheromone.tau[:] = tau

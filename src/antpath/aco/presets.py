@@ -13,6 +13,10 @@
   docs/tiaco-yonlux.md): d in formula 4 is the step length i -> j (the paper's printed
   d_ij) and rho is fixed at 0.1; directional factor and high-quality update as ``tiaco``.
   It reaches the optimum of yonlux_30x30 in 78 of seeds 0-79 where ``tiaco`` reaches 12.
+- ``tiaco-printed``: the paper as printed, nothing added: ``tiaco`` with d in formula 4
+  the step length i -> j (the printed d_ij); Table 1 and formula 6 (adaptive rho from
+  rho0 = 0.6) unchanged. Fast (median first optimum at iteration 9.5 on yonlux_30x30)
+  but less reliable (44 of seeds 0-79 at the optimum there).
 
 All take Table 1's ants, iterations, alpha, beta and Q; ACS and MMAS set tau_0
 automatically (``initial_pheromone=0``) because their updates assume a tau_0 on the scale
@@ -22,7 +26,7 @@ Examples
 --------
 >>> from antpath.aco.presets import PRESETS
 >>> sorted(PRESETS)
-['aco', 'acs', 'mmas', 'tiaco', 'tiaco-step']
+['aco', 'acs', 'mmas', 'tiaco', 'tiaco-printed', 'tiaco-step']
 >>> PRESETS["tiaco"].directional, PRESETS["tiaco"].evaporation, PRESETS["tiaco"].deposit
 (True, 'adaptive', 'ranked')
 """
@@ -40,6 +44,9 @@ PRESETS: dict[str, ColonyConfig] = {
     "mmas": ColonyConfig(label="mmas", deposit="mmas", rho=0.1, initial_pheromone=0.0),
     "tiaco-step": ColonyConfig(
         label="tiaco-step", directional=True, distance="step", evaporation="fixed", rho=0.1, deposit="ranked"
+    ),
+    "tiaco-printed": ColonyConfig(
+        label="tiaco-printed", directional=True, distance="step", evaporation="adaptive", deposit="ranked"
     ),
 }
 

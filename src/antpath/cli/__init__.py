@@ -35,13 +35,21 @@ from types import ModuleType
 from typing import Any, NoReturn
 
 from .. import __version__
-from ..errors import EXIT_BAD_INPUT, EXIT_FOUND, EXIT_NO_PATH, AntpathError, InvalidParameter
+from ..errors import (
+    EXIT_BAD_INPUT,
+    EXIT_FOUND,
+    EXIT_NO_PATH,
+    AntpathError,
+    InvalidParameter,
+    PlotWriteError,
+    UsageError,
+)
 from ..grid import GridMap
 from ..io import load_map
 from ..planner import algorithm_names, colony_presets, plan
 from ..result import PlanResult
-from .reproduce import add_reproduce_parser
 from .bench import add_bench_parser
+from .reproduce import add_reproduce_parser
 
 PROG = "antpath"
 EXIT_INTERRUPTED = 130
@@ -55,10 +63,6 @@ exit codes:
   130  interrupted"""
 
 
-class UsageError(Exception):
-    """A command-line syntax error, reported as one line like every other bad input."""
-
-
 class _Parser(argparse.ArgumentParser):
     """ArgumentParser that raises instead of printing usage and exiting.
 
@@ -68,10 +72,6 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         raise UsageError(f"{message} (see '{self.prog} --help')")
-
-
-class PlotWriteError(AntpathError):
-    """The figure file could not be written (bad directory, permissions, full disk)."""
 
 
 def _colony_cli() -> ModuleType | None:

@@ -20,13 +20,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from .colony_options import add_colony_arguments, colony_parameters
+from ..errors import EXIT_FOUND, InvalidParameter
 from ..experiments.bench import bench_row, bench_specs, collect, disagreements, format_report, summarize, variants
 from ..experiments.bench.report import summary_table
 from ..experiments.bench.runs import REMEDIES
 from ..experiments.bench.scenarios import parse_buckets
-from ..errors import EXIT_FOUND, InvalidParameter
 from ..experiments.campaign import read_rows, run_campaign
+from .colony_options import add_colony_arguments, colony_parameters
 
 DEFAULT_ALGORITHMS = "astar,aco,tiaco,tiaco-step,acs,mmas"
 DEFAULT_OUT = "antpath-out/bench"

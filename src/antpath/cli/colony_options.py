@@ -24,9 +24,9 @@ from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidParameter
 from ..aco.config import DEPOSITS, EVAPORATIONS, STAGE2_READINGS, ColonyConfig
 from ..aco.heuristic import DIRECTION_READINGS, DISTANCES
+from ..errors import InvalidParameter
 
 if sys.version_info >= (3, 11):
     import tomllib

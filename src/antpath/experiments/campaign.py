@@ -37,20 +37,14 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, TextIO
 
-from ..errors import AntpathError
-from ..grid import GridMap
+from ..errors import CampaignError
+from ..grid import Cell, GridMap
 from ..result import PlanResult
-
-Cell = tuple[int, int]
 
 #: columns that measure the machine, not the algorithm: they differ between equal runs
 TIMING_COLUMNS = ("seconds", "compile_seconds")
 
 DASK_MISSING = "--scheduler needs the optional extra: pip install 'antpath[dask]'"
-
-
-class CampaignError(AntpathError):
-    """A campaign cannot start or continue (existing CSV, mismatched header, no dask)."""
 
 
 # -- the run spec ---------------------------------------------------------------------

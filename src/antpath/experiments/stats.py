@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InvalidParameter
+
 ALPHA = 0.05
 
 
@@ -78,7 +80,7 @@ def compare(x: Sequence[float], y: Sequence[float], alpha: float = ALPHA) -> Com
     x = [float(v) for v in x if v is not None and math.isfinite(float(v))]
     y = [float(v) for v in y if v is not None and math.isfinite(float(v))]
     if not x or not y:
-        raise ValueError("compare needs at least one finite value in each sample")
+        raise InvalidParameter("compare needs at least one finite value in each sample")
     cles = common_language(x, y)
     if len(set(x) | set(y)) == 1:
         # all values equal: U's variance is 0 and the test is undefined; nothing differs

@@ -32,7 +32,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import InvalidMap, MapNotFound
-from ..grid import GridMap
+from ..grid import Cell, GridMap
 from ._files import check_cells, file_status, read_text, write_text
 
 #: peak bytes the .map reader holds per cell (text, row list, joined bytes, mask; measured)
@@ -43,7 +43,6 @@ LOAD_EXPANSION = 16
 #: characters a unit can stand on; everything else is an obstacle
 PASSABLE = ".GS"
 
-Cell = tuple[int, int]
 
 
 class Scenario(NamedTuple):

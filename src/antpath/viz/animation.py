@@ -25,12 +25,10 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import AntpathError, InvalidParameter
-from ..grid import GridMap
+from ..errors import AnimationWriteError, InvalidParameter
+from ..grid import Cell, GridMap
 from ..metrics import count_turns, path_length
 from ..result import PlanResult
-
-Cell = tuple[int, int]
 
 
 @dataclass
@@ -58,7 +56,7 @@ def colony_frames(
     from ..planner import colony_presets, plan
 
     if algorithm not in colony_presets():
-        raise ValueError(f"{algorithm} is not a colony planner: there is nothing to animate")
+        raise InvalidParameter(f"{algorithm} is not a colony planner: there is nothing to animate")
     every = max(int(every), 1)
     snapshots: list[tuple[int, np.ndarray, list, list]] = []
 
@@ -110,7 +108,7 @@ def save_animation(
     from .figures import heat_colours, pheromone_per_cell
 
     if not frames:
-        raise ValueError("no frames to animate")
+        raise InvalidParameter("no frames to animate")
     total = frames[-1].iteration
     full = frames[-1].result.history
     fig = Figure(figsize=(8.0, 4.0), layout="constrained", dpi=80)
@@ -181,10 +179,6 @@ def save_colony_animation(
     frames = colony_frames(grid, start, goal, algorithm=algorithm, seed=seed, every=every, **parameters)
     save_animation(grid, frames, path, optimum=frames[-1].result.optimal_length, fps=fps)
     return frames
-
-
-class AnimationWriteError(AntpathError):
-    """The GIF could not be written (bad directory, permissions, full disk)."""
 
 
 def check_target(path: str, algorithm: str) -> None:

@@ -33,9 +33,10 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 
+from ..errors import InvalidParameter
 from ..grid import GridMap
-from .paths import plot_path
 from ..result import PlanResult
+from .paths import plot_path
 
 _PANEL_INCHES = 3.2
 #: small PNGs: these figures are committed to the repository
@@ -104,7 +105,7 @@ def convergence_figure(
 def pheromone_per_cell(result: PlanResult, grid: GridMap) -> np.ndarray:
     """Final pheromone summed over each cell's 8 outgoing edges, as a (rows, cols) array."""
     if result.pheromone is None:
-        raise ValueError(f"{result.algorithm}: the result carries no pheromone (not a colony run?)")
+        raise InvalidParameter(f"{result.algorithm}: the result carries no pheromone (not a colony run?)")
     tau = np.asarray(result.pheromone, dtype=float)
     return tau.sum(axis=1).reshape(grid.height, grid.width)
 

@@ -26,6 +26,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 
+from ..errors import InvalidParameter
 from ..grid import GridMap
 from ..result import PlanResult
 
@@ -112,7 +113,7 @@ def save_path_figure(
     when the file cannot be written.
     """
     if not results:
-        raise ValueError("save_path_figure needs at least one result")
+        raise InvalidParameter("save_path_figure needs at least one result")
     n = len(results)
     ncols = min(n, 4)
     nrows = math.ceil(n / ncols)

@@ -74,7 +74,7 @@ class Summary:
         return self.found / self.runs if self.runs else math.nan
 
     @classmethod
-    def of(cls, map_name: str, label: str, rows: Rows) -> "Summary":
+    def of(cls, map_name: str, label: str, rows: Rows) -> Summary:
         gaps = [float(r["gap"]) for r in rows if r["found"] == "True" and r.get("gap", "") != ""]
         return cls(
             map=map_name,

@@ -23,10 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ...errors import CampaignError
 from ...grid import GridMap
 from ...result import PlanResult
-from .numbers import label, paper_row
 from ..stats import Comparison, compare, holm
+from .numbers import label, paper_row
 
 #: a length within this relative distance of the optimum counts as optimal
 OPTIMUM_TOLERANCE = 1e-9
@@ -67,10 +68,10 @@ class Summary:
     seconds: list[float]
 
     @classmethod
-    def of(cls, rows: Rows) -> "Summary":
+    def of(cls, rows: Rows) -> Summary:
         optima = set(_floats(rows, "optimal_length"))
         if len(optima) != 1:
-            raise ValueError(f"rows of one map disagree on the optimum: {sorted(optima)}")
+            raise CampaignError(f"rows of one map disagree on the optimum: {sorted(optima)}")
         found = [r for r in rows if r.get("found") == "True"]
         return cls(len(rows), len(found), optima.pop(), _floats(found, "length"),
                    _floats(found, "first_best_iteration"), _floats(found, "turns"), _floats(rows, "seconds"))

@@ -24,13 +24,18 @@ from typing import Any
 
 from ...aco.config import STAGE2_READINGS
 from ...aco.presets import PRESETS, TIACO_IMPROVEMENTS
-from ...errors import InvalidParameter
+from ...errors import CampaignError, InvalidParameter
 from ...result import PlanResult
 from ..campaign import CampaignSummary, RunSpec, load_cached, plan_spec, read_rows, run_campaign
 from . import report
 
-DEFAULT_MAPS = ("demo20", "demo30")
-ALGORITHMS = ("aco", "acs", "tiaco", "tiaco-step", "mmas")
+#: the paper-equivalent public grids (the only ones whose optima equal the paper's)
+CLASSIC = Path(__file__).resolve().parents[5] / "shared" / "benchmarks" / "classic"
+YONLUX_MAPS = tuple(str(CLASSIC / n) for n in ("yonlux_MAP3_20.txt", "yonlux_30x30.txt"))
+QUICK_MAPS = ("demo20", "demo30")
+#: demo20 and demo30, and the two YonLux grids beside them when the folder is present
+DEFAULT_MAPS = QUICK_MAPS + tuple(m for m in YONLUX_MAPS if Path(m).is_file())
+ALGORITHMS = ("aco", "acs", "tiaco", "tiaco-printed", "tiaco-step", "mmas")
 DEFAULT_SEEDS = 30
 QUICK_SEEDS = 5
 DEFAULT_OUT = Path("antpath-out") / "reproduce"
@@ -84,7 +89,7 @@ def _replay(spec: RunSpec, row: dict[str, str]) -> PlanResult:
     result = plan_spec(spec)
     # the runs are deterministic; a replay that differs would make the figures lie
     if result.found != (row["found"] == "True") or (result.found and repr(result.length) != row["length"]):
-        raise RuntimeError(f"replay of {spec.key} gave length {result.length}, the campaign {row['length']}")
+        raise CampaignError(f"replay of {spec.key} gave length {result.length}, the campaign {row['length']}")
     return result
 
 
