@@ -15,10 +15,10 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from antpath.exact import astar, dijkstra, distances_to, octile
+from antpath.exact import astar, dijkstra, distances_to
 from antpath.grid import GridMap
 from antpath.io.movingai import load_movingai_map, read_scen, scen_map_path
-from antpath.metrics import path_length, validate_path
+from antpath.metrics import octile, path_length, validate_path
 
 #: (folder under movingai/, scenario file) for the small maps checked scenario by scenario
 SCENARIO_FILES = [

@@ -22,9 +22,9 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
 
-from .grid import SQRT2, Cell, GridMap
+from .grid import Cell, GridMap
 from .memory import gib, require
-from .metrics import count_turns, path_length
+from .metrics import count_turns, octile, path_length
 from .result import PlanResult
 
 #: peak bytes per cell of an exact plan: the neighbour table, the sparse graph scipy
@@ -87,12 +87,6 @@ def dijkstra(
     return _finish(grid, "dijkstra", path, t0, int(np.isfinite(dist).sum()))
 
 
-def octile(a: Cell, b: Cell) -> float:
-    """Octile distance: the exact length on an empty 8-connected grid."""
-    dr, dc = abs(a[0] - b[0]), abs(a[1] - b[1])
-    return (SQRT2 - 1.0) * min(dr, dc) + max(dr, dc)
-
-
 def astar(
     grid: GridMap, start: Cell, goal: Cell, *, connectivity: int = 8, corner_cutting: bool = False
 ) -> PlanResult:
@@ -110,10 +104,9 @@ def astar(
 
     def h(i: int) -> float:
         r, c = divmod(i, width)
-        dr, dc = abs(r - gr), abs(c - gc)
         if connectivity == 4:
-            return float(dr + dc)
-        return (SQRT2 - 1.0) * min(dr, dc) + max(dr, dc)
+            return float(abs(r - gr) + abs(c - gc))
+        return octile((r, c), (gr, gc))
 
     best = {s: 0.0}
     parent = {s: -1}

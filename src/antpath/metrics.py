@@ -24,11 +24,21 @@ from collections.abc import Sequence
 import numpy as np
 
 from .errors import InvalidParameter
-from .grid import Cell, GridMap, move_between
+from .grid import SQRT2, Cell, GridMap, move_between
 
 
 def _moves(path: Sequence[Cell]) -> list[int]:
     return [move_between(tuple(a), tuple(b)) for a, b in zip(path[:-1], path[1:])]
+
+
+def octile(a: Cell, b: Cell) -> float:
+    """Octile distance: the exact length on an empty 8-connected grid.
+
+    >>> round(octile((0, 0), (2, 3)), 4)   # two diagonals and one straight step
+    3.8284
+    """
+    dr, dc = abs(a[0] - b[0]), abs(a[1] - b[1])
+    return (SQRT2 - 1.0) * min(dr, dc) + max(dr, dc)
 
 
 def path_length(path: Sequence[Cell]) -> float:

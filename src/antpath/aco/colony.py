@@ -26,10 +26,9 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..errors import InvalidParameter
-from ..exact import octile
 from ..grid import Cell, GridMap
 from ..memory import MEMORY_FRACTION, gib, require
-from ..metrics import count_turns, path_length
+from ..metrics import count_turns, octile, path_length
 from ..result import PlanResult
 from . import kernel
 from .config import ColonyConfig
