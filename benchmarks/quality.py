@@ -5,7 +5,7 @@ table is its output). Per map and preset: the exact optimum, how many seeds reac
 the median best length and the worst, the median first iteration that found the run's
 best, the median turns and the median run time.
 
-    python benchmarks/quality.py [--maps demo20,demo30] [--algorithms aco,tiaco,acs,mmas]
+    python benchmarks/quality.py [--maps demo20,demo30] [--algorithms aco,tiaco,tiaco-printed,tiaco-step,acs,mmas]
                                  [--seeds 20] [--set backtrack=true ...]
 """
 
@@ -37,7 +37,7 @@ def main() -> None:
     default_maps = ["demo20", "demo30"]
     default_maps += [str(CLASSIC / n) for n in ("yonlux_MAP3_20.txt", "yonlux_30x30.txt") if (CLASSIC / n).exists()]
     parser.add_argument("--maps", default=",".join(default_maps), help="comma-separated maps (files or bundled names)")
-    parser.add_argument("--algorithms", default="aco,tiaco,acs,mmas")
+    parser.add_argument("--algorithms", default="aco,tiaco,tiaco-printed,tiaco-step,acs,mmas")
     parser.add_argument("--seeds", type=int, default=20, help="seeds 0..N-1")
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="a colony parameter for every run, e.g. --set backtrack=true")

@@ -28,7 +28,7 @@ from ..experiments.bench.scenarios import parse_buckets
 from ..experiments.campaign import read_rows, run_campaign
 from .colony_options import add_colony_arguments, colony_parameters
 
-DEFAULT_ALGORITHMS = "astar,aco,tiaco,tiaco-step,acs,mmas"
+DEFAULT_ALGORITHMS = "astar,aco,tiaco,tiaco-printed,tiaco-step,acs,mmas"
 DEFAULT_OUT = "antpath-out/bench"
 
 DESCRIPTION = """\

@@ -46,9 +46,9 @@ def add_reproduce_parser(subparsers: Any) -> None:
         description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("--maps", type=_names, metavar="MAP,...",
-                   help="maps: bundled names or files (default: demo20,demo30)")
+                   help="maps: bundled names or files (default: demo20,demo30 and, when ../shared/benchmarks/classic is there, yonlux_MAP3_20 and yonlux_30x30; --quick: demo20,demo30)")
     p.add_argument("--algorithms", type=_names, metavar="NAME,...",
-                   help="colony presets (default: aco,acs,tiaco,tiaco-step,mmas)")
+                   help="colony presets (default: aco,acs,tiaco,tiaco-printed,tiaco-step,mmas)")
     p.add_argument("--seeds", type=int, metavar="N", help="seeds 1..N per algorithm and map (default 30; --quick: 5)")
     p.add_argument("--jobs", type=int, default=1, metavar="N",
                    help="local worker processes (default 1; 0 = one per CPU core)")
@@ -65,7 +65,8 @@ def add_reproduce_parser(subparsers: Any) -> None:
 
 
 def run_reproduce(args: argparse.Namespace) -> int:
-    from ..experiments.paper.reproduce import ALGORITHMS, DEFAULT_MAPS, DEFAULT_SEEDS, QUICK_SEEDS, reproduce
+    from ..experiments.paper.reproduce import (ALGORITHMS, DEFAULT_MAPS, DEFAULT_SEEDS, QUICK_MAPS, QUICK_SEEDS,
+                                               reproduce)
 
     if args.resume and args.overwrite:
         raise InvalidParameter("--resume and --overwrite contradict each other; pick one")
@@ -73,7 +74,7 @@ def run_reproduce(args: argparse.Namespace) -> int:
         raise InvalidParameter(f"--jobs must be >= 0, got {args.jobs}")
     seeds = args.seeds if args.seeds is not None else (QUICK_SEEDS if args.quick else DEFAULT_SEEDS)
     done = reproduce(
-        maps=args.maps or list(DEFAULT_MAPS),
+        maps=args.maps or list(QUICK_MAPS if args.quick else DEFAULT_MAPS),
         algorithms=args.algorithms or list(ALGORITHMS),
         seeds=seeds,
         out=args.out,

@@ -43,14 +43,19 @@ LABELS = {
     "aco": "basic ACO (aco)",
     "acs": "ACS (acs), standing in for L[9]-IACO",
     "tiaco": "T-IACO (tiaco)",
-    "tiaco-step": "T-IACO variant (tiaco-step: step-length d, fixed rho 0.1), not the paper's",
+    "tiaco-printed": "T-IACO as printed (tiaco-printed: step-length d_ij, Table 1, formula 6)",
+    "tiaco-step": "T-IACO variant (tiaco-step: step-length d, fixed rho 0.1)",
     "mmas": "MMAS (mmas), no paper row",
 }
 
 
+#: the other readings of T-IACO are compared with the paper's T-IACO row
+TIACO_READINGS = ("tiaco-printed", "tiaco-step")
+
+
 def paper_row(size: str, algorithm: str) -> PaperRow | None:
     """The paper's numbers for ``algorithm`` on a map of ``size`` ("20x20"), if any."""
-    return PAPER.get(size, {}).get(algorithm)
+    return PAPER.get(size, {}).get("tiaco" if algorithm in TIACO_READINGS else algorithm)
 
 
 def label(algorithm: str) -> str:
