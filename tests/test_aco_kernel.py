@@ -60,10 +60,13 @@ def walk(moves, tau, eta_beta, alpha, start, goal, ants, max_steps, state, buffe
     """The kernel's walks with every cell's pheromone current (no settle pending)."""
     epoch = np.zeros(tau.shape[0], np.int64)  # every cell current with settle 0
     settles = np.array([[1.0, -math.inf, math.inf]])
+    out = kernel.WalkBuffers(
+        buffers["path_cells"], buffers["path_moves"], buffers["path_len"], buffers["n_straight"],
+        buffers["n_diagonal"], buffers["status"], buffers["retreats"], buffers["visited"],
+    )
+    rule = kernel.WalkRule(float(alpha), float(q0), bool(backtrack), float(local_xi), float(local_tau0), int(max_steps))
     return kernel.construct_walks(
-        moves, tau, eta_beta, alpha, epoch, settles, 0, start, goal, ants, max_steps, q0, backtrack,
-        local_xi, local_tau0, state, buffers["visited"], 0, buffers["path_cells"], buffers["path_moves"],
-        buffers["path_len"], buffers["n_straight"], buffers["n_diagonal"], buffers["status"], buffers["retreats"],
+        kernel.WalkMap(moves, eta_beta), kernel.LazyTau(tau, epoch, settles, 0), rule, start, goal, ants, state, out, 0
     )
 
 

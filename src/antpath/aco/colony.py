@@ -182,127 +182,137 @@ def run_colony(
     return result
 
 
-def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict,
-         on_iteration: Callable[[IterationView], None] | None = None) -> PlanResult:
-    """The colony loop proper (arguments already validated)."""
-    t0 = time.perf_counter()
-    table = grid.neighbours(rule.get("connectivity", 8), rule.get("corner_cutting", False))
-    moves = table.cells
+class _Colony(NamedTuple):
+    """Everything one run allocates once: the map, pheromone, rules and walk buffers."""
+
+    grid: GridMap
+    config: ColonyConfig
+    start: int
+    goal: int
+    walk_map: kernel.WalkMap
+    walk_rule: kernel.WalkRule
+    tau: Pheromone
+    out: kernel.WalkBuffers
+    rng_state: np.ndarray
+    schedule: Any
+    deposit_rule: Any
+
+
+class _Record:
+    """The run's per-iteration statistics and its best walk so far."""
+
+    NAMES = ("best", "best_so_far", "mean", "rho", "arrived", "deadlocked", "steps", "retreats")
+
+    def __init__(self) -> None:
+        self.series = {name: [] for name in self.NAMES}
+        self.best: BestWalk | None = None
+        self.best_length = math.inf
+        self.first_best: int | None = None
+        self.stagnant = 0  # iterations since the best so far last improved
+
+
+def _setup(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict) -> _Colony:
+    """Allocate the run: heuristic, pheromone, rules, walk buffers (once, before iterating)."""
+    moves = grid.neighbours(rule.get("connectivity", 8), rule.get("corner_cutting", False)).cells
     n_cells = grid.n_cells
     n_free = int((~grid.blocked).sum())
     max_steps = config.max_steps or n_free
     check_memory(n_cells, config.ants, max_steps)
-    s, g = grid.index(start), grid.index(goal)
-    if s == g:
-        return _already_there(grid, start, config, seed, time.perf_counter() - t0)
-
+    g = grid.index(goal)
     eta_beta = np.empty((n_cells, 8))
     kernel.fill_eta_beta(moves, grid.width, g, config.beta, config.distance == "goal", config.directional,
                          config.direction_reading == "deviation", eta_beta)
     tau0 = initial_pheromone(config, n_free, start, goal)
-    tau = Pheromone(n_cells, config.iterations, tau0)
-    local_tau0 = tau0 if config.local_xi > 0 else 0.0
-
-    ants, iterations = config.ants, config.iterations
+    walk_rule = kernel.WalkRule(float(config.alpha), float(config.q0), bool(config.backtrack), float(config.local_xi),
+                                float(tau0 if config.local_xi > 0 else 0.0), int(max_steps))
+    ants = config.ants
     # np.empty: the kernel writes a walk before anything reads it, and pages no walk
     # reaches are never touched (a long bound costs address space, not memory)
-    path_cells = np.empty((ants, max_steps + 1), dtype=np.int32)
-    path_moves = np.empty((ants, max_steps + 1), dtype=np.int8)
-    path_len = np.zeros(ants, dtype=np.int64)
-    n_straight = np.zeros(ants, dtype=np.int64)
-    n_diagonal = np.zeros(ants, dtype=np.int64)
-    status = np.zeros(ants, dtype=np.int8)
-    retreats = np.zeros(ants, dtype=np.int64)
-    visited = np.zeros(n_cells, dtype=np.int64)
-    rng_state = seed_state(seed)
-    stamp = 0
+    out = kernel.WalkBuffers(
+        np.empty((ants, max_steps + 1), dtype=np.int32), np.empty((ants, max_steps + 1), dtype=np.int8),
+        np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64),
+        np.zeros(ants, dtype=np.int8), np.zeros(ants, dtype=np.int64), np.zeros(n_cells, dtype=np.int64),
+    )
+    schedule, deposit_rule = _rules(config, config.weaken_after or config.n_tb)
+    return _Colony(grid, config, grid.index(start), g, kernel.WalkMap(moves, eta_beta), walk_rule,
+                   Pheromone(n_cells, config.iterations, tau0), out, seed_state(seed), schedule, deposit_rule)
 
-    weaken_after = config.weaken_after or config.n_tb
-    schedule, deposit_rule = _rules(config, weaken_after)
-    history = {name: np.full(iterations, np.nan) for name in ("best", "best_so_far", "mean", "rho")}
-    arrived_count = np.zeros(iterations, dtype=np.int64)
-    deadlocked_count = np.zeros(iterations, dtype=np.int64)
-    step_count = np.zeros(iterations, dtype=np.int64)
-    retreat_count = np.zeros(iterations, dtype=np.int64)
 
-    best: BestWalk | None = None
-    best_length = math.inf
-    first_best = None
-    stagnant = 0
-    lengths = np.empty(ants)
-    for n in range(1, iterations + 1):
-        stamp = kernel.construct_walks(
-            moves, tau.tau, eta_beta, config.alpha, tau.epoch, tau.settles, tau.now,
-            s, g, ants, max_steps, config.q0, config.backtrack, config.local_xi, local_tau0,
-            rng_state, visited, stamp,
-            path_cells, path_moves, path_len, n_straight, n_diagonal, status, retreats,
-        )
-        arrived = np.flatnonzero(status == kernel.ARRIVED)
-        # the same sum as metrics.path_length, so reported lengths match the path bit for bit
-        np.add(n_straight, n_diagonal * kernel.SQRT2, out=lengths)
-        lengths[status != kernel.ARRIVED] = np.inf
-        iteration_best = math.inf
-        if len(arrived):
-            k = int(arrived[np.argmin(lengths[arrived])])
-            iteration_best = float(lengths[k])
-            if iteration_best < best_length:
-                m = int(path_len[k])
-                best = BestWalk(path_cells[k, :m].copy(), path_moves[k, :m].copy(), m, iteration_best)
-                best_length = iteration_best
-                first_best = n
-                stagnant = 0
-            else:
-                stagnant += 1
-        else:
-            stagnant += 1
-        worse = len(arrived) > 0 and iteration_best > best_length
-        rho = schedule.rho(n, stagnant, worse)
-        walks = Walks(path_cells, path_moves, path_len, lengths, arrived)
-        deposit_rule.update(tau, walks, best, rho, n, worse)
-
-        i = n - 1
-        history["best"][i] = iteration_best
-        history["best_so_far"][i] = best_length
-        history["mean"][i] = lengths[arrived].mean() if len(arrived) else math.nan
-        history["rho"][i] = rho
-        arrived_count[i] = len(arrived)
-        deadlocked_count[i] = int((status == kernel.DEADLOCKED).sum())
-        step_count[i] = int(path_len.sum()) - ants + 2 * int(retreats.sum())
-        retreat_count[i] = int(retreats.sum())
-        if on_iteration is not None:
-            # catching every cell up leaves the pheromone bit for bit as lazy settles would
-            walk = []
-            if len(arrived):
-                k = int(arrived[np.argmin(lengths[arrived])])
-                walk = [grid.cell(int(c)) for c in path_cells[k, : path_len[k]]]
-            so_far = [] if best is None else [grid.cell(int(c)) for c in best.cells]
-            on_iteration(IterationView(n, tau.current(), walk, so_far, rho))
-    seconds = time.perf_counter() - t0
-
-    if best is None:
-        path: list[Cell] = []
-        length, turns = math.inf, 0
+def _iterate(colony: _Colony, n: int, stamp: int, record: _Record, lengths: np.ndarray,
+             on_iteration: Callable[[IterationView], None] | None) -> int:
+    """Iteration ``n``: construct, evaporate and deposit, record; returns the next ant stamp."""
+    tau, out, config = colony.tau, colony.out, colony.config
+    lazy = kernel.LazyTau(tau.tau, tau.epoch, tau.settles, tau.now)
+    stamp = kernel.construct_walks(colony.walk_map, lazy, colony.walk_rule, colony.start, colony.goal,
+                                   config.ants, colony.rng_state, out, stamp)
+    arrived = np.flatnonzero(out.status == kernel.ARRIVED)
+    # the same sum as metrics.path_length, so reported lengths match the path bit for bit
+    np.add(out.n_straight, out.n_diagonal * kernel.SQRT2, out=lengths)
+    lengths[out.status != kernel.ARRIVED] = np.inf
+    iteration_best, k = math.inf, -1
+    if len(arrived):
+        k = int(arrived[np.argmin(lengths[arrived])])
+        iteration_best = float(lengths[k])
+    if iteration_best < record.best_length:
+        m = int(out.length[k])
+        record.best = BestWalk(out.cells[k, :m].copy(), out.moves[k, :m].copy(), m, iteration_best)
+        record.best_length, record.first_best, record.stagnant = iteration_best, n, 0
     else:
-        path = [grid.cell(int(c)) for c in best.cells]
-        length = path_length(path)
-        turns = count_turns(path)
-    result_history = {name: values.tolist() for name, values in history.items()}
-    result_history["arrived"] = arrived_count.tolist()
-    result_history["deadlocked"] = deadlocked_count.tolist()
-    result_history["steps"] = step_count.tolist()
-    result_history["retreats"] = retreat_count.tolist()
+        record.stagnant += 1
+    worse = len(arrived) > 0 and iteration_best > record.best_length
+    rho = colony.schedule.rho(n, record.stagnant, worse)
+    walks = Walks(out.cells, out.moves, out.length, lengths, arrived)
+    colony.deposit_rule.update(tau, walks, record.best, rho, n, worse)
+
+    retreats = int(out.retreats.sum())
+    for name, value in (
+        ("best", iteration_best), ("best_so_far", record.best_length),
+        ("mean", float(lengths[arrived].mean()) if len(arrived) else math.nan), ("rho", float(rho)),
+        ("arrived", len(arrived)), ("deadlocked", int((out.status == kernel.DEADLOCKED).sum())),
+        ("steps", int(out.length.sum()) - config.ants + 2 * retreats), ("retreats", retreats),
+    ):
+        record.series[name].append(value)
+    if on_iteration is not None:
+        # catching every cell up leaves the pheromone bit for bit as lazy settles would
+        cell = colony.grid.cell
+        walk = [cell(int(c)) for c in out.cells[k, : out.length[k]]] if k >= 0 else []
+        so_far = [] if record.best is None else [cell(int(c)) for c in record.best.cells]
+        on_iteration(IterationView(n, tau.current(), walk, so_far, rho))
+    return stamp
+
+
+def _result(colony: _Colony, record: _Record, seed: int, seconds: float) -> PlanResult:
+    """The run's PlanResult: the best walk as cells, its length and turns, the history."""
+    grid, config = colony.grid, colony.config
+    path: list[Cell] = [] if record.best is None else [grid.cell(int(c)) for c in record.best.cells]
     result = PlanResult(
         algorithm=config.label,
-        found=best is not None,
+        found=record.best is not None,
         path=path,
-        length=length,
-        turns=turns,
+        length=path_length(path) if path else math.inf,
+        turns=count_turns(path) if path else 0,
         seconds=seconds,
         seed=seed,
         resolution=grid.resolution,
         parameters=config.to_dict(),
-        history=result_history,
-        first_best_iteration=first_best,
+        history={name: list(values) for name, values in record.series.items()},
+        first_best_iteration=record.first_best,
     )
-    result.pheromone = tau.current()
+    result.pheromone = colony.tau.current()
     return result
+
+
+def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict,
+         on_iteration: Callable[[IterationView], None] | None = None) -> PlanResult:
+    """The colony loop proper (arguments already validated): setup, iterate, result."""
+    t0 = time.perf_counter()
+    if grid.index(start) == grid.index(goal):
+        check_memory(grid.n_cells, config.ants, config.max_steps or int((~grid.blocked).sum()))
+        return _already_there(grid, start, config, seed, time.perf_counter() - t0)
+    colony = _setup(grid, start, goal, config, seed, rule)
+    record = _Record()
+    lengths = np.empty(config.ants)
+    stamp = 0
+    for n in range(1, config.iterations + 1):
+        stamp = _iterate(colony, n, stamp, record, lengths, on_iteration)
+    return _result(colony, record, seed, time.perf_counter() - t0)

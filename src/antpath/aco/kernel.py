@@ -32,6 +32,7 @@ True
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -106,13 +107,48 @@ def catch_up_all(tau, epoch, settles, now, initial):
             catch_up(tau, epoch, settles, now, cell)
 
 
+class WalkMap(NamedTuple):
+    """The map as the ants see it: ``moves[i, d]`` (target cell or -1) and eta**beta per move."""
+
+    moves: np.ndarray  # (cells, 8) int32
+    eta_beta: np.ndarray  # (cells, 8) float64
+
+
+class LazyTau(NamedTuple):
+    """Pheromone with lazy evaporation: tau, each cell's epoch, the settles so far, and ``now``."""
+
+    tau: np.ndarray  # (cells, 8) float64
+    epoch: np.ndarray  # (cells,) int64: settles applied to the cell (-1 = pristine)
+    settles: np.ndarray  # (iterations + 1, 3) float64: keep, floor, ceiling
+    now: int
+
+
+class WalkRule(NamedTuple):
+    """How an ant chooses and what it does to the pheromone as it goes."""
+
+    alpha: float
+    q0: float  # ACS's exploitation probability (0 = formula 1 only)
+    backtrack: bool
+    local_xi: float  # ACS's local update (0 = none)
+    local_tau0: float
+    max_steps: int
+
+
+class WalkBuffers(NamedTuple):
+    """Per-ant walk outputs, written by :func:`construct_walks`, and the taboo stamps."""
+
+    cells: np.ndarray  # (ants, max_steps + 1) int32
+    moves: np.ndarray  # (ants, max_steps + 1) int8
+    length: np.ndarray  # (ants,) int64: cells in the walk
+    n_straight: np.ndarray  # (ants,) int64
+    n_diagonal: np.ndarray  # (ants,) int64
+    status: np.ndarray  # (ants,) int8: ARRIVED, DEADLOCKED or TOO_LONG
+    retreats: np.ndarray  # (ants,) int64: backtracking steps
+    visited: np.ndarray  # (cells,) int64: stamp of the last ant that entered the cell
+
+
 @njit(cache=True)
-def construct_walks(
-    moves, tau, eta_beta, alpha, epoch, settles, now,
-    start, goal, n_ants, max_steps, q0, backtrack, local_xi, local_tau0,
-    rng_state, visited, stamp,
-    path_cells, path_moves, path_len, n_straight, n_diagonal, status, retreats,
-):
+def construct_walks(walk_map, pheromone, rule, start, goal, n_ants, rng_state, out, stamp):
     """Walk ``n_ants`` ants from start, each avoiding the cells it has visited (taboo list).
 
     Transition: with probability ``q0`` the move of largest weight tau**alpha * eta**beta
@@ -125,10 +161,17 @@ def construct_walks(
     and goes on from there (``retreats[k]`` counts those steps). Every cell is entered
     at most once either way, so a walk ends within 2 x cells steps.
 
-    ``visited`` holds, per cell, the stamp of the last ant that entered it, so it never
+    ``out.visited`` holds, per cell, the stamp of the last ant that entered it, so it never
     needs clearing. Returns the next free stamp. Ant ``k``'s walk is
-    ``path_cells[k, :path_len[k]]`` (cells) and ``path_moves[k, :path_len[k] - 1]``.
+    ``out.cells[k, :out.length[k]]`` (cells) and ``out.moves[k, :out.length[k] - 1]``.
     """
+    moves, eta_beta = walk_map.moves, walk_map.eta_beta
+    tau, epoch, settles, now = pheromone.tau, pheromone.epoch, pheromone.settles, pheromone.now
+    alpha, q0, backtrack, local_xi, local_tau0, max_steps = (
+        rule.alpha, rule.q0, rule.backtrack, rule.local_xi, rule.local_tau0, rule.max_steps)
+    path_cells, path_moves, path_len = out.cells, out.moves, out.length
+    n_straight, n_diagonal, status, retreats, visited = (
+        out.n_straight, out.n_diagonal, out.status, out.retreats, out.visited)
     weight = np.empty(8)  # once per call, reused by every step
     for k in range(n_ants):
         stamp += 1
