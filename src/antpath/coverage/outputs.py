@@ -34,6 +34,8 @@ from ..errors import InvalidParameter, OutputExists
 _PEEK = 65536
 #: the first line of an antpath pose CSV (no comment line, so any CSV reader takes it)
 CSV_HEADER = "x,y,yaw"
+#: how an antpath pose JSON (a nav_msgs/Path, no room for a mark) begins
+JSON_POSES_PREFIX = b'{"header": {"frame_id": '
 
 
 def mark(kind: str) -> str:
@@ -55,6 +57,8 @@ def written_by_antpath(path: Path, kind: str) -> bool:
         return False
     if kind == "poses" and path.suffix.lower() == ".csv":
         return head.split(b"\n", 1)[0].strip() == CSV_HEADER.encode()
+    if kind == "poses" and path.suffix.lower() == ".json":  # JSON has no comments: its shape is the mark
+        return head.startswith(JSON_POSES_PREFIX)
     token = mark(kind).encode()
     return token in head or token in tail
 
