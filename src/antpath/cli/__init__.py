@@ -50,6 +50,7 @@ from ..planner import algorithm_names, colony_presets, plan
 from ..result import PlanResult
 from .bench import add_bench_parser
 from .reproduce import add_reproduce_parser
+from .sweep import add_parser as add_sweep_parser
 
 PROG = "antpath"
 EXIT_INTERRUPTED = 130
@@ -320,6 +321,7 @@ SUBCOMMANDS: dict[str, Callable[[Any], None]] = {
     "plan": add_plan_parser,
     "reproduce": add_reproduce_parser,
     "bench": add_bench_parser,
+    "sweep": add_sweep_parser,
 }
 
 
