@@ -11,7 +11,6 @@ import math
 import subprocess
 import sys
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -252,28 +251,20 @@ def test_unexpected_bugs_are_not_swallowed(monkeypatch, wall_map):
         cli.main(["plan", str(wall_map)])
 
 
-def test_colony_option_hook(capsys, monkeypatch, wall_map):
-    """The colony engine's options are added by its hook and reach plan() as keywords."""
-
-    def add_colony_arguments(parser):
-        parser.add_argument("--ants", type=int)
-
-    def colony_parameters(args):
-        return {} if args.ants is None else {"ants": args.ants}
-
-    hook = SimpleNamespace(add_colony_arguments=add_colony_arguments, colony_parameters=colony_parameters)
-    monkeypatch.setattr(cli, "_colony_cli", lambda: hook)
+def test_colony_options_reach_plan(capsys, wall_map):
+    """Colony flags reach plan() as keywords: an exact planner refuses them by name."""
     code, out, err = run(capsys, "plan", wall_map, "--algorithm", "astar")
     assert code == 0
-    # exact planners refuse colony parameters: the hook's value did reach plan()
     code, out, err = run(capsys, "plan", wall_map, "--algorithm", "astar", "--ants", "5")
-    assert code == 2 and "colony parameters" in err and len(err.splitlines()) == 1
+    assert code == 2 and "colony parameters" in err and "ants" in err and len(err.splitlines()) == 1
 
 
-def test_colony_hook_absent_is_tolerated():
-    # in a checkout without antpath/aco/cli_options.py the parser still builds
-    parser = cli.build_parser()
-    assert parser.prog == "antpath"
+def test_colony_options_reach_the_colony(capsys, wall_map):
+    code, out, err = run(capsys, "plan", wall_map, "--algorithm", "tiaco", "--ants", "3", "--iterations", "2",
+                         "--seed", "1", "--json")
+    assert code == 0
+    payload = json.loads(out)
+    assert payload["parameters"]["ants"] == 3 and len(payload["history"]["best"]) == 2
 
 
 # -- the real entry point -------------------------------------------------------------

@@ -16,6 +16,8 @@ from collections.abc import Callable
 from typing import Any
 
 from . import exact
+from .aco.config import ColonyConfig
+from .aco.presets import PRESETS
 from .errors import InvalidParameter, NoPath
 from .grid import Cell, GridMap
 from .result import PlanResult
@@ -27,12 +29,8 @@ EXACT_PLANNERS: dict[str, Callable[..., PlanResult]] = {
 }
 
 
-def colony_presets() -> dict[str, Any]:
-    """Colony presets by name (empty until the colony engine is installed)."""
-    try:
-        from .aco.presets import PRESETS
-    except ImportError:  # pragma: no cover - engine not built yet
-        return {}
+def colony_presets() -> dict[str, ColonyConfig]:
+    """Colony presets by name (``aco``, ``tiaco``, ...), as :mod:`antpath.aco.presets` defines them."""
     return PRESETS
 
 

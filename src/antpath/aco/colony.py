@@ -99,23 +99,25 @@ def check_run_memory(grid: GridMap, config: ColonyConfig) -> int:
     return check_memory(grid.n_cells, config.ants, max_steps)
 
 
-def _rules(config: ColonyConfig, weaken_after: int):
-    if config.evaporation == "adaptive":
-        schedule = AdaptiveEvaporation(
-            config.rho, config.n_ta, config.n_tb, config.iterations,
-            config.stagnation_a, config.stagnation_b, config.stage2,
-        )
-    else:
-        schedule = FixedEvaporation(config.rho)
-    if config.deposit == "ranked":
-        rule = HighQualityDeposit(config.q, config.lam, config.weakening, weaken_after, config.tau_floor)
-    elif config.deposit == "acs":
-        rule = ACSDeposit(config.q, config.tau_floor)
-    elif config.deposit == "mmas":
-        rule = MaxMinDeposit(config.q, config.rho, config.p_best, config.tau_floor)
-    else:
-        rule = AllAntsDeposit(config.q, config.tau_floor)
-    return schedule, rule
+#: evaporation name (ColonyConfig.evaporation) -> the schedule it builds
+EVAPORATION_RULES: dict[str, Callable[[ColonyConfig], Any]] = {
+    "fixed": lambda c: FixedEvaporation(c.rho),
+    "adaptive": lambda c: AdaptiveEvaporation(
+        c.rho, c.n_ta, c.n_tb, c.iterations, c.stagnation_a, c.stagnation_b, c.stage2),
+}
+
+#: deposit name (ColonyConfig.deposit) -> the update rule it builds
+DEPOSIT_RULES: dict[str, Callable[[ColonyConfig], Any]] = {
+    "all": lambda c: AllAntsDeposit(c.q, c.tau_floor),
+    "ranked": lambda c: HighQualityDeposit(c.q, c.lam, c.weakening, c.weaken_after or c.n_tb, c.tau_floor),
+    "acs": lambda c: ACSDeposit(c.q, c.tau_floor),
+    "mmas": lambda c: MaxMinDeposit(c.q, c.rho, c.p_best, c.tau_floor),
+}
+
+
+def _rules(config: ColonyConfig):
+    """The evaporation schedule and deposit rule the config names (names checked by ColonyConfig)."""
+    return EVAPORATION_RULES[config.evaporation](config), DEPOSIT_RULES[config.deposit](config)
 
 
 def initial_pheromone(config: ColonyConfig, n_free: int, start: Cell, goal: Cell) -> float:
@@ -233,7 +235,7 @@ def _setup(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: i
         np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64),
         np.zeros(ants, dtype=np.int8), np.zeros(ants, dtype=np.int64), np.zeros(n_cells, dtype=np.int64),
     )
-    schedule, deposit_rule = _rules(config, config.weaken_after or config.n_tb)
+    schedule, deposit_rule = _rules(config)
     return _Colony(grid, config, grid.index(start), g, kernel.WalkMap(moves, eta_beta), walk_rule,
                    Pheromone(n_cells, config.iterations, tau0), out, seed_state(seed), schedule, deposit_rule)
 

@@ -25,13 +25,11 @@ Examples
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
 import secrets
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from types import ModuleType
 from typing import Any, NoReturn
 
 from .. import __version__
@@ -49,6 +47,7 @@ from ..io import load_map
 from ..planner import algorithm_names, colony_presets, plan
 from ..result import PlanResult
 from .bench import add_bench_parser
+from .colony_options import add_colony_arguments, colony_parameters
 from .reproduce import add_reproduce_parser
 from .sweep import add_parser as add_sweep_parser
 
@@ -73,20 +72,6 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         raise UsageError(f"{message} (see '{self.prog} --help')")
-
-
-def _colony_cli() -> ModuleType | None:
-    """The colony engine's option hook, or None while it is not installed.
-
-    Only the absence of the module itself is tolerated: an ImportError raised from
-    inside it is a bug and propagates.
-    """
-    try:
-        return importlib.import_module("antpath.cli.colony_options")
-    except ModuleNotFoundError as exc:
-        if exc.name in ("antpath.aco", "antpath.cli.colony_options"):
-            return None
-        raise
 
 
 # -- argument values -----------------------------------------------------------------
@@ -176,15 +161,8 @@ def add_plan_parser(subparsers: Any) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="write a figure of the map and path(s) to FILE")
     p.add_argument("--animate", metavar="FILE.gif",
                    help="write a GIF of the colony iteration by iteration (one colony algorithm)")
-    colony = _colony_cli()
-    if colony is not None:
-        colony.add_colony_arguments(p)
+    add_colony_arguments(p)
     p.set_defaults(run=run_plan)
-
-
-def _colony_parameters(args: argparse.Namespace) -> dict[str, Any]:
-    colony = _colony_cli()
-    return dict(colony.colony_parameters(args)) if colony is not None else {}
 
 
 def _check_plot_target(path: str) -> None:
@@ -265,7 +243,7 @@ def run_plan(args: argparse.Namespace) -> int:
 
     names = algorithm_names() if args.algorithm == "all" else [args.algorithm]
     colony_names = set(colony_presets())
-    colony_params = _colony_parameters(args)
+    colony_params = dict(colony_parameters(args))
     seed = args.seed
     if seed is None and colony_names.intersection(names):
         seed = secrets.randbelow(2**31)
