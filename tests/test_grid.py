@@ -160,7 +160,7 @@ def test_inflation_in_metres_uses_the_resolution(resolution, radius_m):
     rng = np.random.default_rng(7)
     blocked = rng.random((15, 12)) < 0.08
     grid = GridMap(blocked, resolution=resolution)
-    grown = grid.inflate(radius_m=radius_m)
+    grown = grid.inflate(robot_radius_m=radius_m)
     np.testing.assert_array_equal(grown.blocked, brute_force_inflate(blocked, radius_m / resolution))
     np.testing.assert_array_equal(grown.blocked, grid.inflate(radius_m / resolution).blocked)
     assert grown.resolution == resolution
@@ -186,9 +186,9 @@ def test_inflation_returns_a_new_map_and_leaves_the_original():
 
 @pytest.mark.parametrize(
     "kwargs, match",
-    [(dict(radius_cells=-1), "non-negative"), (dict(radius_m=-0.5), "non-negative"),
-     (dict(radius_cells=math.nan), "non-negative"), (dict(), "either"),
-     (dict(radius_cells=1, radius_m=1), "either")],
+    [(dict(robot_radius=-1), "non-negative"), (dict(robot_radius_m=-0.5), "non-negative"),
+     (dict(robot_radius=math.nan), "non-negative"), (dict(), "either"),
+     (dict(robot_radius=1, robot_radius_m=1), "either")],
 )
 def test_inflation_refuses_bad_radius(kwargs, match):
     with pytest.raises(InvalidParameter, match=match):

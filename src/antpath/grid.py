@@ -167,32 +167,35 @@ class GridMap:
         return self._cache[key]
 
     # -- obstacle expansion ----------------------------------------------------------
-    def inflate(self, radius_cells: float | None = None, *, radius_m: float | None = None) -> GridMap:
+    def inflate(self, robot_radius: float | None = None, *, robot_radius_m: float | None = None) -> GridMap:
         """A new map with obstacles grown by the robot's radius.
 
         A free cell becomes blocked when its centre lies within the radius of a blocked
         cell's centre (Euclidean distance transform). Give the radius in cells or, with
-        the map's resolution, in metres. Radius 0 returns an equal map.
+        the map's resolution, in metres. Radius 0 returns an equal map. The grown map is
+        cached per radius, so planners and figures that ask again get the same object.
 
         >>> import numpy as np
         >>> g = GridMap(np.pad([[1]], 2).astype(bool))
         >>> int(g.inflate(1).blocked.sum()), int(g.inflate(1.5).blocked.sum())
         (5, 9)
         """
-        if (radius_cells is None) == (radius_m is None):
-            raise InvalidParameter("give the robot radius either in cells or in metres (radius_m), not both")
-        given = radius_cells if radius_cells is not None else radius_m
+        if (robot_radius is None) == (robot_radius_m is None):
+            raise InvalidParameter("give the robot radius either in cells (robot_radius) or in metres (robot_radius_m), not both")
+        given = robot_radius if robot_radius is not None else robot_radius_m
         radius = _number(given, "robot radius")
-        if radius_cells is None:
+        if robot_radius is None:
             radius /= self.resolution
         if not math.isfinite(radius) or radius < 0:
             raise InvalidParameter(f"robot radius must be a non-negative number, got {radius}")
-        if radius == 0 or not self.blocked.any():
-            return GridMap(self.blocked, self.resolution, self.origin, self.name)
-        # distance from each free cell's centre to the nearest blocked cell's centre
-        distance = ndimage.distance_transform_edt(~self.blocked)
-        grown = self.blocked | (distance <= radius + 1e-9)
-        return GridMap(grown, self.resolution, self.origin, self.name)
+        key = ("inflate", radius)
+        if key not in self._cache:
+            grown = self.blocked
+            if radius > 0 and self.blocked.any():
+                # distance from each free cell's centre to the nearest blocked cell's centre
+                grown = self.blocked | (ndimage.distance_transform_edt(~self.blocked) <= radius + 1e-9)
+            self._cache[key] = GridMap(grown, self.resolution, self.origin, self.name)
+        return self._cache[key]
 
     def clearance(self) -> np.ndarray:
         """Distance in metres from each cell centre to the nearest blocked cell centre."""

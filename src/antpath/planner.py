@@ -12,8 +12,11 @@ Examples
 from __future__ import annotations
 
 import math
+import secrets
 from collections.abc import Callable
 from typing import Any
+
+import numpy as np
 
 from . import exact
 from .aco.config import ColonyConfig
@@ -36,6 +39,24 @@ def colony_presets() -> dict[str, ColonyConfig]:
 
 def algorithm_names() -> list[str]:
     return list(EXACT_PLANNERS) + list(colony_presets())
+
+
+def resolve_seed(seed: Any) -> int:
+    """The run's seed: ``seed`` checked, or a fresh one drawn once here when it is None.
+
+    >>> resolve_seed(7)
+    7
+
+    Raises
+    ------
+    InvalidParameter
+        When the seed is not a non-negative whole number.
+    """
+    if seed is None:
+        return secrets.randbelow(2**31)  # printed and kept in result.seed, so the run can be repeated
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InvalidParameter(f"seed must be a non-negative whole number, got {seed!r}")
+    return int(seed)
 
 
 def _cell(value: Any, what: str) -> Cell:
@@ -73,7 +94,8 @@ def plan(
         ``dijkstra``, ``astar`` or a colony preset (``aco``, ``tiaco``, ``acs``, ``mmas``, ...).
     seed : int
         Seed of the colony's random generator (ignored by exact planners). The same seed
-        gives the same result, bit for bit.
+        gives the same result, bit for bit; without one a fresh seed is drawn and returned
+        in ``result.seed``.
     robot_radius, robot_radius_m : float
         Inflate obstacles by this radius in cells or metres before planning.
     raise_on_no_path : bool
@@ -88,9 +110,21 @@ def plan(
     -------
     PlanResult
         With ``optimal_length``, the exact optimum under the same move rule, always filled.
+
+    Raises
+    ------
+    OutsideMap, StartOccupied, GoalOccupied
+        When start or goal lies outside the map or in an obstacle (after inflation).
+    InvalidParameter
+        For an unknown algorithm, a bad seed or colony parameter, colony parameters given to
+        an exact planner, or a robot radius given both in cells and metres.
+    MapTooLarge
+        When the run or the exact optimum would not fit in memory (checked before either).
+    NoPath
+        Only with ``raise_on_no_path=True``, when no path joins start and goal.
     """
     if robot_radius is not None or robot_radius_m is not None:
-        grid = grid.inflate(robot_radius, radius_m=robot_radius_m)
+        grid = grid.inflate(robot_radius, robot_radius_m=robot_radius_m)
     default_start, default_goal = grid.corners
     start = default_start if start is None else _cell(start, "start")
     goal = default_goal if goal is None else _cell(goal, "goal")
@@ -124,7 +158,7 @@ def plan(
     else:
         from .aco.colony import run_colony
 
-        result = run_colony(grid, start, goal, config, seed=seed, rule=rule, on_iteration=on_iteration)
+        result = run_colony(grid, start, goal, config, seed=resolve_seed(seed), rule=rule, on_iteration=on_iteration)
     result.optimal_length = truth.length if truth.found else None
     if not truth.found and raise_on_no_path:
         raise NoPath(f"no path joins start {start} and goal {goal} on this map")

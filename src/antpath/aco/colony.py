@@ -161,7 +161,7 @@ def run_colony(
     goal: Cell,
     preset: ColonyConfig,
     *,
-    seed: int | None = None,
+    seed: int,
     rule: dict[str, Any] | None = None,
     on_iteration: Callable[[IterationView], None] | None = None,
     **overrides: Any,
@@ -173,8 +173,7 @@ def run_colony(
     :class:`IterationView` (for animations); it does not change the run.
     """
     config = preset.with_overrides(**overrides) if overrides else preset
-    if seed is None:
-        seed = int(np.random.SeedSequence().entropy % (2**63))
+    # the default seed is drawn once, in antpath.plan(); a direct caller names one
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InvalidParameter(f"seed must be a non-negative whole number, got {seed!r}")
     seed = int(seed)

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import secrets
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -42,7 +41,7 @@ from ..errors import (
     PlotWriteError,
     UsageError,
 )
-from ..grid import GridMap
+from ..grid import Cell, GridMap
 from ..io import load_map
 from ..planner import algorithm_names, colony_presets, plan
 from ..result import PlanResult
@@ -223,38 +222,30 @@ def _no_path_sentence(result: PlanResult, start: tuple[int, int], goal: tuple[in
     )
 
 
-def run_plan(args: argparse.Namespace) -> int:
-    start = parse_cell(args.start, "--start")
-    goal = parse_cell(args.goal, "--goal")
-    if args.plot is not None:
-        _check_plot_target(args.plot)
-    if args.animate is not None:
-        from ..viz.animation import check_target
-
-        check_target(args.animate, args.algorithm)
-    original = load_map(args.map, threshold=args.threshold, unknown_as_free=args.unknown_as_free)
-    grid = original
-    if args.robot_radius is not None or args.robot_radius_m is not None:
-        # inflate once here rather than in every plan() call of --algorithm all
-        grid = original.inflate(args.robot_radius, radius_m=args.robot_radius_m)
-    default_start, default_goal = grid.corners
-    start = default_start if start is None else start
-    goal = default_goal if goal is None else goal
-
+def _plan_all(args: argparse.Namespace, grid: GridMap, start: Cell, goal: Cell, recorder: Any) -> list[PlanResult]:
+    """One plan() per requested planner; the robot radius is applied by plan() (cached per radius)."""
     names = algorithm_names() if args.algorithm == "all" else [args.algorithm]
     colony_names = set(colony_presets())
     colony_params = dict(colony_parameters(args))
-    seed = args.seed
-    if seed is None and colony_names.intersection(names):
-        seed = secrets.randbelow(2**31)
-    rule = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting)
+    common = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting,
+                  robot_radius=args.robot_radius, robot_radius_m=args.robot_radius_m)
     results = []
     for name in names:
         # exact planners refuse colony parameters (a mistake when asked for by name);
         # `all` gives them to the colonies only
         params = colony_params if name in colony_names or args.algorithm != "all" else {}
-        results.append(plan(grid, start, goal, algorithm=name, seed=seed, **rule, **params))
+        if recorder is not None:
+            params = {**params, "on_iteration": recorder}
+        results.append(plan(grid, start, goal, algorithm=name, seed=args.seed, **common, **params))
+    return results
 
+
+def _draw(args: argparse.Namespace, original: GridMap, results: list[PlanResult], start: Cell, goal: Cell,
+          recorder: Any) -> None:
+    """The --plot figure and the --animate GIF, both read from the results of this one run."""
+    grid = original
+    if args.robot_radius is not None or args.robot_radius_m is not None:
+        grid = original.inflate(args.robot_radius, robot_radius_m=args.robot_radius_m)  # the map plan() used
     if args.plot is not None:
         from ..viz.paths import save_path_figure
 
@@ -266,11 +257,33 @@ def run_plan(args: argparse.Namespace) -> int:
             )
         except OSError as exc:
             raise PlotWriteError(f"cannot write plot {args.plot}: {exc.strerror or exc}") from None
-
-    if args.animate is not None:
+    if recorder is not None:
         from ..viz.animation import write_for_cli
 
-        write_for_cli(grid, args.animate, start, goal, algorithm=args.algorithm, seed=seed, **rule, **colony_params)
+        if start == goal:
+            print(f"{PROG}: --animate: start equals goal, the colony has no iterations to draw; "
+                  "no GIF written", file=sys.stderr)
+        else:
+            write_for_cli(grid, recorder.frames(results[0]), args.animate)
+
+
+def run_plan(args: argparse.Namespace) -> int:
+    start = parse_cell(args.start, "--start")
+    goal = parse_cell(args.goal, "--goal")
+    if args.plot is not None:
+        _check_plot_target(args.plot)
+    recorder = None
+    if args.animate is not None:
+        from ..viz.animation import FrameRecorder, check_target
+
+        check_target(args.animate, args.algorithm)
+        recorder = FrameRecorder()
+    original = load_map(args.map, threshold=args.threshold, unknown_as_free=args.unknown_as_free)
+    default_start, default_goal = original.corners
+    start = default_start if start is None else start
+    goal = default_goal if goal is None else goal
+    results = _plan_all(args, original, start, goal, recorder)
+    _draw(args, original, results, start, goal, recorder)
 
     if args.json:
         where = {"map": args.map, "start": list(start), "goal": list(goal)}
@@ -281,7 +294,7 @@ def run_plan(args: argparse.Namespace) -> int:
         # allow_nan=False: to_dict() already turned inf/nan into null, keep it strict JSON
         print(json.dumps(payload, allow_nan=False))
     else:
-        print(format_table(args.map, grid, results))
+        print(format_table(args.map, original, results))
 
     failed = [r for r in results if not r.found]
     if not failed:

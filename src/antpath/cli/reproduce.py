@@ -49,7 +49,7 @@ def add_reproduce_parser(subparsers: Any) -> None:
                    help="maps: bundled names or files (default: demo20,demo30 and, when ../shared/benchmarks/classic is there, yonlux_MAP3_20 and yonlux_30x30; --quick: demo20,demo30)")
     p.add_argument("--algorithms", type=_names, metavar="NAME,...",
                    help="colony presets (default: aco,acs,tiaco,tiaco-printed,tiaco-step,mmas)")
-    p.add_argument("--seeds", type=int, metavar="N", help="seeds 1..N per algorithm and map (default 30; --quick: 5)")
+    p.add_argument("--seeds", type=int, metavar="N", help="seeds 0..N-1 per algorithm and map, as in bench (default 30; --quick: 5)")
     p.add_argument("--jobs", type=int, default=1, metavar="N",
                    help="local worker processes (default 1; 0 = one per CPU core)")
     p.add_argument("--out", default=os.path.join("antpath-out", "reproduce"), metavar="DIR",

@@ -40,6 +40,39 @@ class Frame:
     walk: list  # this iteration's best walk ([] if no ant arrived)
 
 
+class FrameRecorder:
+    """An ``on_iteration`` hook that keeps the colony every ``every`` iterations.
+
+    Pass it to the one :func:`antpath.plan` call whose result you report, then ask for
+    :meth:`frames` of that result: the animation draws the run itself, not a re-run.
+    """
+
+    def __init__(self, every: int = 1):
+        self.every = max(int(every), 1)
+        self.snapshots: list[tuple[int, np.ndarray, list, list]] = []
+
+    def __call__(self, view) -> None:
+        if view.n == 1 or view.n % self.every == 0:
+            self.snapshots.append((view.n, view.pheromone.copy(), list(view.walk), list(view.best)))
+
+    def frames(self, full: PlanResult) -> list[Frame]:
+        """The frames of the run that produced ``full`` (its last frame is the whole run)."""
+        import dataclasses
+
+        total = len(full.history["best_so_far"]) if full.history else 0
+        snapshots = list(self.snapshots)
+        if not snapshots or total == 0:
+            raise InvalidParameter("the run has no iterations to animate (start equals goal?)")
+        if snapshots[-1][0] != total:
+            snapshots.append((total, full.pheromone, [], full.path))
+        frames = []
+        for n, pheromone, walk, best in snapshots:
+            result = dataclasses.replace(full, path=best, found=bool(best), pheromone=pheromone,
+                                         length=path_length(best) if best else math.inf, turns=count_turns(best))
+            frames.append(Frame(n, result, walk))
+        return frames
+
+
 def colony_frames(
     grid: GridMap,
     start: Cell | None = None,
@@ -50,30 +83,20 @@ def colony_frames(
     every: int = 1,
     **parameters: Any,
 ) -> list[Frame]:
-    """One frame per ``every`` iterations (and the first and last), from one run."""
-    import dataclasses
+    """Run a colony once and return one frame per ``every`` iterations (and the first and last).
 
+    Raises
+    ------
+    InvalidParameter
+        When ``algorithm`` is not a colony preset, or the run has no iterations (start == goal).
+    """
     from ..planner import colony_presets, plan
 
     if algorithm not in colony_presets():
         raise InvalidParameter(f"{algorithm} is not a colony planner: there is nothing to animate")
-    every = max(int(every), 1)
-    snapshots: list[tuple[int, np.ndarray, list, list]] = []
-
-    def keep(view) -> None:
-        if view.n == 1 or view.n % every == 0:
-            snapshots.append((view.n, view.pheromone.copy(), list(view.walk), list(view.best)))
-
-    full = plan(grid, start, goal, algorithm=algorithm, seed=seed, on_iteration=keep, **parameters)
-    total = len(full.history["best_so_far"])
-    if snapshots[-1][0] != total:  # the last frame is the whole run
-        snapshots.append((total, full.pheromone, [], full.path))
-    frames = []
-    for n, pheromone, walk, best in snapshots:
-        result = dataclasses.replace(full, path=best, found=bool(best), pheromone=pheromone,
-                                     length=path_length(best) if best else math.inf, turns=count_turns(best))
-        frames.append(Frame(n, result, walk))
-    return frames
+    recorder = FrameRecorder(every)
+    full = plan(grid, start, goal, algorithm=algorithm, seed=seed, on_iteration=recorder, **parameters)
+    return recorder.frames(full)
 
 
 def _title(frame: Frame, total: int) -> str:
@@ -192,9 +215,15 @@ def check_target(path: str, algorithm: str) -> None:
             f"--animate needs one colony algorithm ({', '.join(colony_presets())}), got {algorithm!r}")
 
 
-def write_for_cli(grid: GridMap, path: str, start: Cell, goal: Cell, **kwargs: Any) -> list[Frame]:
-    """:func:`save_colony_animation` with a write failure as a typed, one-line error."""
+def write_for_cli(grid: GridMap, frames: Sequence[Frame], path: str) -> int:
+    """:func:`save_animation` of recorded frames, a write failure as a typed, one-line error.
+
+    Raises
+    ------
+    AnimationWriteError
+        When the GIF cannot be written (bad directory, permissions, full disk).
+    """
     try:
-        return save_colony_animation(grid, path, start, goal, **kwargs)
+        return save_animation(grid, frames, path, optimum=frames[-1].result.optimal_length)
     except OSError as exc:
         raise AnimationWriteError(f"cannot write animation {path}: {exc.strerror or exc}") from None

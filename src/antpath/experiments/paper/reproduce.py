@@ -115,7 +115,7 @@ def reproduce(
     maps : map files or bundled names
     algorithms : colony presets (``aco``, ``acs``, ``tiaco``, ``mmas``)
     seeds : int
-        Seeds 1..seeds, the same for every algorithm and variant.
+        Seeds 0..seeds-1 (as in ``antpath bench``), the same for every algorithm and variant.
     quick : bool
         Fewer ablation rows (the three switches only); the caller picks few seeds.
     jobs, scheduler, resume, overwrite, progress
@@ -127,7 +127,7 @@ def reproduce(
     _check(maps, algorithms, seeds)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    seed_list = list(range(1, seeds + 1))
+    seed_list = list(range(seeds))
     main = main_specs(maps, algorithms, seed_list)
     ablation = ablation_specs(maps, seed_list, ablation_variants(quick))
     runs_csv, ablation_csv = out / "runs.csv", out / "ablation.csv"
