@@ -49,6 +49,7 @@ from .bench import add_bench_parser
 from .colony_options import add_colony_arguments, colony_parameters
 from .reproduce import add_reproduce_parser
 from .sweep import add_parser as add_sweep_parser
+from .tune import add_parser as add_tune_parser
 
 PROG = "antpath"
 EXIT_INTERRUPTED = 130
@@ -313,6 +314,7 @@ SUBCOMMANDS: dict[str, Callable[[Any], None]] = {
     "reproduce": add_reproduce_parser,
     "bench": add_bench_parser,
     "sweep": add_sweep_parser,
+    "tune": add_tune_parser,
 }
 
 
