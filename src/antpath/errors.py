@@ -93,3 +93,7 @@ class UnsupportedOutput(InvalidParameter):
 
 class InstanceTooLarge(AntpathError, ValueError):
     """An ordering instance too large for the exact solver (clusters or table bytes); refused up front."""
+
+
+class InstanceTooLarge(AntpathError, ValueError):
+    """An ordering instance too large for the exact solver (clusters or table bytes); refused up front."""

@@ -1,0 +1,185 @@
+"""Exact ordering: Held-Karp dynamic programming over clusters, for small instances.
+
+State: (set S of visited clusters besides the dock, last node j), value = the cheapest walk
+from the dock through one node of every cluster of S ending at j. With m clusters besides
+the dock and n nodes it takes 2**m x n values (float64) and about 2**m x n**2 steps, so it
+is refused above ``MAX_CLUSTERS`` clusters or ``MAX_TABLE_BYTES`` of table, with
+:class:`~antpath.errors.InstanceTooLarge`. The tour is read back from the table by finding,
+at each step, the predecessor whose value plus transit equals the stored value (the same
+floating-point sum, so equality is exact): no predecessor table is needed.
+
+Examples
+--------
+>>> import numpy as np
+>>> from antpath.coverage.order.instance import GTSPInstance
+>>> from antpath.coverage.order.exact import solve_exact
+>>> c = np.array([[0, 1, 5, 2], [5, 0, 1, 9], [1, 5, 0, 9], [9, 9, 1, 0.]])
+>>> r = solve_exact(GTSPInstance(cost=c, cluster=np.array([0, 1, 2, 2])))
+>>> r.tour, r.cost, r.optimal
+([0, 1, 2], 3.0, True)
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numba import njit
+
+from ...errors import InstanceTooLarge, NoPath
+from .instance import GTSPInstance, OrderResult
+from .nn2opt import cluster_arrays
+
+#: the most clusters besides the dock the exact solver takes (2**13 x n states)
+MAX_CLUSTERS = 13
+#: the largest dynamic-programming table it allocates
+MAX_TABLE_BYTES = 512 * 2**20
+
+
+@njit(cache=True)
+def held_karp_table(cost, offsets, nodes, cluster, dp):
+    """Fill ``dp[mask, node]`` (pre-set to inf) for every subset of the clusters 1..m."""
+    m = offsets.shape[0] - 2
+    for a in range(offsets[1], offsets[m + 1]):
+        j = nodes[a]
+        dp[1 << (cluster[j] - 1), j] = cost[0, j]
+    for mask in range(1, 1 << m):
+        for c in range(m):
+            if not (mask >> c) & 1:
+                continue
+            for a in range(offsets[c + 1], offsets[c + 2]):
+                j = nodes[a]
+                v = dp[mask, j]
+                if v == np.inf:
+                    continue
+                for c2 in range(m):
+                    if (mask >> c2) & 1:
+                        continue
+                    nxt = mask | (1 << c2)
+                    for b in range(offsets[c2 + 1], offsets[c2 + 2]):
+                        i = nodes[b]
+                        w = v + cost[j, i]
+                        if w < dp[nxt, i]:
+                            dp[nxt, i] = w
+
+
+@njit(cache=True)
+def held_karp_tour(cost, offsets, nodes, cluster, dp, tour):
+    """Read the optimal tour out of a filled table into ``tour``; return its cost (inf if none)."""
+    m = offsets.shape[0] - 2
+    full = (1 << m) - 1
+    best = np.inf
+    last = -1
+    for a in range(offsets[1], offsets[m + 1]):
+        j = nodes[a]
+        if dp[full, j] + cost[j, 0] < best:
+            best = dp[full, j] + cost[j, 0]
+            last = j
+    if last < 0:
+        return np.inf
+    tour[0] = 0
+    mask = full
+    for p in range(m, 0, -1):
+        tour[p] = last
+        prev = mask ^ (1 << (cluster[last] - 1))
+        if prev == 0:
+            break
+        target = dp[mask, last]
+        for c in range(m):
+            if not (prev >> c) & 1:
+                continue
+            found = False
+            for a in range(offsets[c + 1], offsets[c + 2]):
+                i = nodes[a]
+                if dp[prev, i] + cost[i, last] == target:
+                    last = i
+                    found = True
+                    break
+            if found:
+                break
+        mask = prev
+    return best
+
+
+def check_size(instance: GTSPInstance, max_clusters: int = MAX_CLUSTERS) -> None:
+    """Refuse an instance too large for Held-Karp, naming its size and the limits.
+
+    Raises
+    ------
+    InstanceTooLarge
+        With more than ``max_clusters`` clusters besides the dock, or a table above
+        ``MAX_TABLE_BYTES``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath.coverage.order.instance import GTSPInstance
+    >>> check_size(GTSPInstance(cost=np.zeros((20, 20)), cluster=np.arange(20)))
+    Traceback (most recent call last):
+    ...
+    antpath.errors.InstanceTooLarge: the exact ordering takes at most 13 clusters besides the dock, ...
+    """
+    m = instance.n_clusters - 1
+    if m > max_clusters:
+        raise InstanceTooLarge(
+            f"the exact ordering takes at most {max_clusters} clusters besides the dock, this instance has {m}; "
+            "use the yardstick (OR-tools) or the colony")
+    need = (1 << m) * instance.n_nodes * 8
+    if need > MAX_TABLE_BYTES:
+        raise InstanceTooLarge(
+            f"the exact ordering would need a {need / 2**20:.0f} MiB table (2**{m} subsets x "
+            f"{instance.n_nodes} nodes x 8 bytes), more than {MAX_TABLE_BYTES // 2**20} MiB; use the yardstick")
+
+
+def solve_exact(instance: GTSPInstance, max_clusters: int = MAX_CLUSTERS) -> OrderResult:
+    """The optimal tour by Held-Karp (``optimal=True``).
+
+    Raises
+    ------
+    InstanceTooLarge
+        When the instance is too large (see :func:`check_size`).
+    NoPath
+        When no tour has a finite cost (every way round uses an impossible transit).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath.coverage.order.instance import GTSPInstance
+    >>> solve_exact(GTSPInstance(cost=np.array([[0, 2.], [3, 0]]), cluster=np.array([0, 1]))).cost
+    5.0
+    """
+    check_size(instance, max_clusters)
+    compile_seconds = ensure_compiled()
+    t0 = time.perf_counter()
+    m = instance.n_clusters - 1
+    if m == 0:
+        return OrderResult("exact", [0], 0.0, time.perf_counter() - t0, optimal=True)
+    offsets, nodes = cluster_arrays(instance)
+    dp = np.full((1 << m, instance.n_nodes), np.inf)
+    held_karp_table(instance.cost, offsets, nodes, instance.cluster, dp)
+    tour = np.zeros(m + 1, dtype=np.int64)
+    best = held_karp_tour(instance.cost, offsets, nodes, instance.cluster, dp, tour)
+    if not np.isfinite(best):
+        raise NoPath("no ordering has a finite transit cost: some cluster cannot be reached or left")
+    seconds = time.perf_counter() - t0
+    tour_list = tour.tolist()
+    return OrderResult("exact", tour_list, instance.tour_cost(tour_list), seconds,
+                       compile_seconds=compile_seconds, optimal=True, parameters={"max_clusters": max_clusters})
+
+
+_compiled = False
+
+
+def ensure_compiled() -> float:
+    """Load (or compile) the kernels once per process; return the seconds it took."""
+    global _compiled
+    if _compiled:
+        return 0.0
+    t0 = time.perf_counter()
+    inst = GTSPInstance(cost=np.ones((3, 3)), cluster=np.array([0, 1, 2]))
+    offsets, nodes = cluster_arrays(inst)
+    dp = np.full((4, 3), np.inf)
+    held_karp_table(inst.cost, offsets, nodes, inst.cluster, dp)
+    held_karp_tour(inst.cost, offsets, nodes, inst.cluster, dp, np.zeros(3, dtype=np.int64))
+    _compiled = True
+    return time.perf_counter() - t0
