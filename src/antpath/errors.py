@@ -93,7 +93,3 @@ class UnsupportedOutput(InvalidParameter):
 
 class InstanceTooLarge(AntpathError, ValueError):
     """An ordering instance too large for the exact solver (clusters or table bytes); refused up front."""
-
-
-class InstanceTooLarge(AntpathError, ValueError):
-    """An ordering instance too large for the exact solver (clusters or table bytes); refused up front."""
