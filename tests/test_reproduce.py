@@ -10,7 +10,7 @@ import antpath
 from antpath.cli import main
 from antpath.experiments.campaign import DASK_MISSING, comparable, read_rows
 from antpath.experiments.paper.numbers import paper_row
-from antpath.experiments.paper.report import Summary, median_seed_row
+from antpath.experiments.paper.report import SeedSummary, median_seed_row
 from antpath.experiments.paper.reproduce import ALGORITHMS, ablation_variants, reproduce
 from antpath.experiments.stats import compare, holm
 
@@ -37,7 +37,7 @@ def test_quick_csv_has_one_row_per_run_at_the_exact_optimum(quick):
     rows = read_rows(out / "runs.csv")
     assert len(rows) == 2 * len(ALGORITHMS) * 5
     assert {(r["map"], r["algorithm"], r["seed"]) for r in rows} == {
-        (m, a, str(s)) for m in ("demo20", "demo30") for a in ALGORITHMS for s in range(1, 6)}
+        (m, a, str(s)) for m in ("demo20", "demo30") for a in ALGORITHMS for s in range(5)}
     optimum = {m: antpath.plan(antpath.load_map(m), algorithm="dijkstra").length for m in ("demo20", "demo30")}
     for r in rows:
         assert float(r["optimal_length"]) == pytest.approx(optimum[r["map"]], abs=1e-9)
@@ -98,7 +98,7 @@ def test_benchmark_grids_get_the_papers_numbers(benchmarks_dir, tmp_path):
     optima = {r["map_name"]: round(float(r["optimal_length"]), 4) for r in rows}
     assert optima == {"yonlux_MAP3_20.txt": 31.5563, "yonlux_30x30.txt": 45.6985}
     text = done.report.read_text()
-    small, large = text.split("## yonlux_MAP3_20 (20x20)")[1].split("## yonlux_30x30 (30x30)")
+    small, large = text.split("## classic/yonlux_MAP3_20 (20x20)")[1].split("## classic/yonlux_30x30 (30x30)")
     assert "6.875" in small and "33.509" in large.split("## Ablation")[0]
 
 
@@ -153,7 +153,7 @@ def test_summary_and_median_seed():
     rows = [{"length": str(x), "optimal_length": "10.0", "first_best_iteration": str(i), "turns": "2",
              "seconds": "0.01", "found": "True", "seed": str(s)}
             for s, (x, i) in enumerate([(10.0, 5), (11.0, 3), (10.0, 9), (12.0, 1), (10.0, 2)], 1)]
-    s = Summary.of(rows)
+    s = SeedSummary.of(rows)
     assert s.hits == 3 and s.first_best_median == 3.0
     # ordered by (length, first-best): seeds 5, 1, 3, 2, 4 -> the middle is seed 3
     assert median_seed_row(rows)["seed"] == "3"

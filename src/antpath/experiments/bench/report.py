@@ -19,25 +19,19 @@ Examples
 from __future__ import annotations
 
 import math
-import statistics
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from ...planner import algorithm_names
+from ..rows import Rows, group, map_label
+from ..rows import floats as _floats
+from ..rows import median as _median
 from .runs import ABSOLUTE_TOLERANCE, BACKTRACK_SUFFIX, RELATIVE_TOLERANCE
 
-Rows = Sequence[Mapping[str, str]]
 #: the group of every row in the overall table
 ALL_MAPS = "all maps"
-
-
-def map_label(map_path: str) -> str:
-    """``dao/arena`` for ``.../movingai/dao/arena.map``: folder and stem name a MovingAI map."""
-    path = Path(map_path)
-    return f"{path.parent.name}/{path.stem}" if path.parent.name else path.stem
 
 
 def label_order(label: str) -> tuple:
@@ -47,16 +41,8 @@ def label_order(label: str) -> tuple:
     return (names.index(base) if base in names else len(names), base, label.endswith(BACKTRACK_SUFFIX))
 
 
-def _floats(rows: Rows, column: str) -> list[float]:
-    return [float(r[column]) for r in rows if r.get(column, "") != ""]
-
-
-def _median(values: list[float]) -> float:
-    return statistics.median(values) if values else math.nan
-
-
 @dataclass
-class Summary:
+class BenchSummary:
     """One map (or all maps) and one variant: how often a path, how good, how fast."""
 
     map: str
@@ -74,7 +60,7 @@ class Summary:
         return self.found / self.runs if self.runs else math.nan
 
     @classmethod
-    def of(cls, map_name: str, label: str, rows: Rows) -> Summary:
+    def of(cls, map_name: str, label: str, rows: Rows) -> BenchSummary:
         gaps = [float(r["gap"]) for r in rows if r["found"] == "True" and r.get("gap", "") != ""]
         return cls(
             map=map_name,
@@ -89,19 +75,12 @@ class Summary:
         )
 
 
-def _groups(rows: Rows, key) -> dict[tuple[str, str], list]:
-    groups: dict[tuple[str, str], list] = {}
-    for r in rows:
-        groups.setdefault(key(r), []).append(r)
-    return groups
-
-
-def summarize(rows: Rows, *, per_map: bool = True) -> list[Summary]:
-    """One :class:`Summary` per map and variant (or per variant over all maps)."""
+def summarize(rows: Rows, *, per_map: bool = True) -> list[BenchSummary]:
+    """One :class:`BenchSummary` per map and variant (or per variant over all maps)."""
     key = (lambda r: (map_label(r["map"]), r["label"])) if per_map else (lambda r: (ALL_MAPS, r["label"]))
-    groups = _groups(rows, key)
+    groups = group(rows, key=key)
     order = sorted(groups, key=lambda k: (k[0], label_order(k[1])))
-    return [Summary.of(m, label, groups[(m, label)]) for m, label in order]
+    return [BenchSummary.of(m, label, groups[(m, label)]) for m, label in order]
 
 
 @dataclass(frozen=True)
@@ -154,7 +133,7 @@ def _share(x: float) -> str:
     return "-" if math.isnan(x) else f"{x:.3f}"
 
 
-def summary_table(summaries: Sequence[Summary]) -> str:
+def summary_table(summaries: Sequence[BenchSummary]) -> str:
     """The per-map-and-variant table (markdown)."""
     lines = ["| map | algorithm | scenarios | runs | success | median gap | p90 gap | median ms "
              "| median deadlock share |",
@@ -166,7 +145,7 @@ def summary_table(summaries: Sequence[Summary]) -> str:
     return "\n".join(lines)
 
 
-def matrix_table(summaries: Sequence[Summary]) -> str:
+def matrix_table(summaries: Sequence[BenchSummary]) -> str:
     """Maps down, variants across, each cell ``success % / median gap``: plain vs remedy at a glance."""
     labels = sorted({s.label for s in summaries}, key=label_order)
     maps = sorted({s.map for s in summaries})
@@ -196,7 +175,7 @@ def length_quarter(rows: Rows) -> dict[tuple[str, str], int]:
 def quarter_table(rows: Rows) -> str:
     """Success per variant in each quarter of the bucket range: where the plain rule breaks."""
     quarter = length_quarter(rows)
-    groups = _groups(rows, lambda r: (r["label"], quarter[(r["scen"], r["scen_index"])]))
+    groups = group(rows, key=lambda r: (r["label"], quarter[(r["scen"], r["scen_index"])]))
     labels = sorted({label for label, _ in groups}, key=label_order)
     lines = ["| algorithm | shortest quarter | second | third | longest quarter |", "|---|---|---|---|---|"]
     for label in labels:

@@ -6,8 +6,8 @@ here plans.
 
 Examples
 --------
->>> from antpath.experiments.paper.report import Summary
->>> s = Summary.of([{"length": "31.5", "optimal_length": "31.5", "first_best_iteration": "7",
+>>> from antpath.experiments.paper.report import SeedSummary
+>>> s = SeedSummary.of([{"length": "31.5", "optimal_length": "31.5", "first_best_iteration": "7",
 ...                  "turns": "4", "seconds": "0.006", "found": "True"}])
 >>> s.hits, s.first_best_median, s.ms_median
 (1, 7.0, 6.0)
@@ -26,23 +26,13 @@ import numpy as np
 from ...errors import CampaignError
 from ...grid import GridMap
 from ...result import PlanResult
+from ..rows import Rows, file_label, group, map_label
+from ..rows import floats as _floats
 from ..stats import Comparison, compare, holm
 from .numbers import label, paper_row
 
 #: a length within this relative distance of the optimum counts as optimal
 OPTIMUM_TOLERANCE = 1e-9
-
-Rows = Sequence[Mapping[str, str]]
-
-
-def map_label(map_ref: str) -> str:
-    """``demo20`` for a bundled map, the file's stem for a path."""
-    return Path(map_ref).stem if ("/" in map_ref or "." in map_ref) else map_ref
-
-
-def _floats(rows: Rows, column: str) -> list[float]:
-    return [float(r[column]) for r in rows if r.get(column) not in (None, "")]
-
 
 def _fmt(x: float | None, digits: int = 4) -> str:
     if x is None or (isinstance(x, float) and math.isnan(x)):
@@ -56,7 +46,7 @@ def _num(x: float) -> str:
 
 
 @dataclass
-class Summary:
+class SeedSummary:
     """The distribution over seeds of one algorithm (or ablation variant) on one map."""
 
     n: int
@@ -68,7 +58,7 @@ class Summary:
     seconds: list[float]
 
     @classmethod
-    def of(cls, rows: Rows) -> Summary:
+    def of(cls, rows: Rows) -> SeedSummary:
         optima = set(_floats(rows, "optimal_length"))
         if len(optima) != 1:
             raise CampaignError(f"rows of one map disagree on the optimum: {sorted(optima)}")
@@ -114,14 +104,6 @@ class Summary:
         return f"{self.hits}/{self.n}{missing}"
 
 
-def group(rows: Rows, *columns: str) -> dict[tuple, list[Mapping[str, str]]]:
-    """Rows by the values of ``columns``, in first-seen order."""
-    out: dict[tuple, list] = {}
-    for row in rows:
-        out.setdefault(tuple(row[c] for c in columns), []).append(row)
-    return out
-
-
 # -- the Table 2/3 analogue -----------------------------------------------------------
 MAIN_HEADER = ("algorithm", "exact optimum", "best min", "best median", "best mean ± std",
                "reached optimum", "first-best iteration median (IQR)", "turns median",
@@ -142,7 +124,7 @@ def main_table(rows: Rows, size: str, algorithms: Sequence[str]) -> list[str]:
     for algorithm in algorithms:
         if (algorithm,) not in by_algorithm:
             continue
-        s = Summary.of(by_algorithm[(algorithm,)])
+        s = SeedSummary.of(by_algorithm[(algorithm,)])
         paper = paper_row(size, algorithm)
         theirs = ["-"] * 4 if paper is None else [
             f"{paper.row} (paper)", f"{paper.best_length:g}", str(paper.first_iteration), f"{paper.matlab_seconds:g}"]
@@ -171,12 +153,12 @@ def ablation_table(rows: Rows) -> list[str]:
     full = by_variant.get(("full",))
     body = []
     for (variant,), variant_rows in by_variant.items():
-        s = Summary.of(variant_rows)
+        s = SeedSummary.of(variant_rows)
         cells = s.length_cells()
         p = "-"
         if full is not None and variant != "full" and s.lengths:
             # does switching this off make paths longer? (variant higher than full)
-            c = compare(Summary.of(full).lengths, s.lengths)
+            c = compare(SeedSummary.of(full).lengths, s.lengths)
             p = f"{c.p_value:.3g}"
         body.append([variant, VARIANT_TEXT.get(variant, variant), cells[1], cells[2], s.reached_cell(),
                      s.first_best_cell(), _num(float(np.median(s.turns))) if s.turns else "-", p])
@@ -296,10 +278,10 @@ def write_figures(out: Path, map_ref: str, grid: GridMap, rows: Rows, algorithms
     """The map's three figures; returns kind -> file name (relative to ``out``)."""
     from ...viz.figures import convergence_figure, path_figure, pheromone_figure
 
-    name = map_label(map_ref)
+    name, stem = map_label(map_ref), file_label(map_ref)
     optimum = float(rows[0]["optimal_length"])
-    files = {"paths": f"paths_{name}.png", "convergence": f"convergence_{name}.png",
-             "pheromone": f"pheromone_{name}.png"}
+    files = {"paths": f"paths_{stem}.png", "convergence": f"convergence_{stem}.png",
+             "pheromone": f"pheromone_{stem}.png"}
     results = [replays[a] for a in algorithms if a in replays]
     titles = [f"{r.algorithm}, median seed {r.seed}\nlength {r.length:.4f}, {r.turns} turns" if r.found
               else f"{r.algorithm}, median seed {r.seed}\nno path" for r in results]
