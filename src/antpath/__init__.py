@@ -14,6 +14,7 @@ Examples
 31.5563
 """
 
+from .coverage import cover as cover
 from .errors import (
     AntpathError,
     GoalOccupied,

@@ -93,3 +93,19 @@ class UnsupportedOutput(InvalidParameter):
 
 class InstanceTooLarge(AntpathError, ValueError):
     """An ordering instance too large for the exact solver (clusters or table bytes); refused up front."""
+
+
+class StartNotReachable(AntpathError, ValueError):
+    """The coverage start (dock) is not an admissible cell; the message names the nearest reachable one."""
+
+
+class NothingAdmissible(AntpathError, ValueError):
+    """The robot radius leaves no admissible cell on the map; the message says which radius would fit."""
+
+
+class KeepoutMismatch(AntpathError, ValueError):
+    """A keepout mask whose shape differs from the map's (or that cannot be read as a mask)."""
+
+
+class RoomLabelsMismatch(AntpathError, ValueError):
+    """A room labels image or array whose shape differs from the map's."""

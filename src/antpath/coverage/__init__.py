@@ -6,3 +6,10 @@ generalized TSP solved by an ant colony, nearest neighbour + 2-opt, or a yardsti
 transits -> path; the metrics sit apart from the stages so one evaluator scores every
 method. See docs/coverage.md.
 """
+
+from .planner import cover
+from .result import CoverResult, Segment
+from .space import configuration_space, load_keepout
+from .validate import validate_cover_path
+
+__all__ = ["CoverResult", "Segment", "configuration_space", "cover", "load_keepout", "validate_cover_path"]

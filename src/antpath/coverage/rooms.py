@@ -1,0 +1,175 @@
+"""Rooms: the reachable set split into regions cleaned one at a time.
+
+``rooms="auto"`` is the morphological segmentation (distance transform + watershed): the
+clearance of the free space is thresholded at half a door width (default door 1.0 m, so
+openings up to 1 m wide separate rooms); each connected core above it is a marker, and a
+watershed of the negated clearance from these markers, masked to the reachable set, grows
+them until they meet in the door openings. Rooms smaller than ``min_room_m2`` (default
+1 m^2) are merged into the neighbour they share the longest border with. ``"none"`` is one
+room (the reachable set is one component). Labels (an image path or an int array of the
+map's shape) give rooms by colour / label; reachable cells with label 0 take the nearest
+label. Every room is made 4-connected (a label's separate pieces become separate rooms
+before the merge), so a room can be swept without leaving it.
+
+Examples
+--------
+>>> import numpy as np
+>>> from antpath.grid import GridMap
+>>> from antpath.coverage.space import configuration_space
+>>> from antpath.coverage.rooms import segment_rooms
+>>> blocked = np.zeros((20, 41), bool); blocked[:, 20] = True; blocked[9:11, 20] = False
+>>> space = configuration_space(GridMap(blocked, resolution=0.1), (10, 5), robot_radius=0.9)
+>>> labels = segment_rooms(space, "auto", door_width_m=0.6, min_room_m2=0.5)
+>>> int(labels.max()), int(labels[10, 5]), int(labels[10, 35])
+(2, 1, 2)
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from scipy import ndimage
+
+from ..errors import InvalidMap, InvalidParameter, RoomLabelsMismatch
+from .space import FOUR, Space
+
+
+def segment_rooms(space: Space, rooms="auto", *, door_width_m: float = 1.0, min_room_m2: float = 1.0) -> np.ndarray:
+    """Room labels 1..k on the reachable cells (0 elsewhere).
+
+    Parameters
+    ----------
+    space : Space
+    rooms : "auto", "none", path or int array
+        See the module docstring.
+    door_width_m : float
+        Widest opening that still separates two rooms (``auto``); in cells on a map of
+        resolution 1.
+    min_room_m2 : float
+        Smaller rooms are merged into a neighbour.
+
+    Raises
+    ------
+    RoomLabelsMismatch
+        When a labels image or array does not have the map's shape.
+    InvalidParameter
+        When ``rooms`` is none of the above.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath.grid import GridMap
+    >>> from antpath.coverage.space import configuration_space
+    >>> space = configuration_space(GridMap(np.zeros((6, 6), bool)), robot_radius=1)
+    >>> segment_rooms(space, "none").max()
+    np.int64(1)
+    """
+    reachable = space.reachable
+    res = space.grid.resolution
+    if isinstance(rooms, str) and rooms == "auto":
+        labels = _watershed(space, door_width_m / 2 / res)
+    elif isinstance(rooms, str) and rooms == "none":
+        return reachable.astype(np.int64)
+    elif isinstance(rooms, (str, Path, np.ndarray, list)):
+        labels = _given(rooms, space)
+    else:
+        raise InvalidParameter(f"rooms must be 'auto', 'none', a labels image path or an int array, got {rooms!r}")
+    labels = _split_pieces(np.where(reachable, labels, 0))
+    return _merge_small(labels, max(1, int(round(min_room_m2 / res**2))))
+
+
+def _watershed(space: Space, half_door: float) -> np.ndarray:
+    from skimage.segmentation import watershed
+
+    reachable = space.reachable
+    markers, _ = ndimage.label((space.clearance > half_door) & reachable, structure=FOUR)
+    labels = watershed(-space.clearance, markers, mask=reachable, connectivity=1)
+    # reachable pockets that no marker floods (a component without a wide core)
+    rest, n_rest = ndimage.label(reachable & (labels == 0), structure=FOUR)
+    return np.where(rest > 0, rest + labels.max(), labels)
+
+
+def _given(rooms, space: Space) -> np.ndarray:
+    if isinstance(rooms, (str, Path)):
+        arr = _read_labels(Path(rooms))
+        name = f"room labels {rooms}"
+    else:
+        arr = np.asarray(rooms)
+        name = "room labels"
+        if arr.ndim != 2 or arr.dtype.kind not in "biu":
+            raise RoomLabelsMismatch("room labels must be a 2-D array of integer labels (0 = no room)")
+    if arr.shape != space.shape:
+        raise RoomLabelsMismatch(
+            f"{name} are {arr.shape[0]}x{arr.shape[1]} but the map is {space.shape[0]}x{space.shape[1]}; "
+            "a labels image must have the map's size"
+        )
+    labels = arr.astype(np.int64)
+    unlabelled = space.reachable & (labels <= 0)
+    if unlabelled.all() or not (space.reachable & (labels > 0)).any():
+        return space.reachable.astype(np.int64)
+    if unlabelled.any():
+        # reachable cells without a label take the nearest labelled reachable cell's
+        idx = ndimage.distance_transform_edt(~(space.reachable & (labels > 0)), return_distances=False,
+                                             return_indices=True)
+        labels = np.where(unlabelled, labels[idx[0], idx[1]], labels)
+    return labels
+
+
+def _read_labels(path: Path) -> np.ndarray:
+    if path.suffix.lower() == ".npy":
+        try:
+            return np.load(path, allow_pickle=False)
+        except (OSError, ValueError) as exc:
+            raise InvalidMap(f"cannot read room labels {path}: {exc}") from None
+    try:
+        from PIL import Image
+
+        with Image.open(path) as im:
+            pixels = np.asarray(im.convert("RGB"))
+    except (OSError, ValueError) as exc:
+        raise InvalidMap(f"cannot read room labels image {path}: {exc}") from None
+    # every distinct colour is a room
+    flat = pixels.reshape(-1, 3).astype(np.int64)
+    key = (flat[:, 0] << 16) | (flat[:, 1] << 8) | flat[:, 2]
+    _, inverse = np.unique(key, return_inverse=True)
+    return inverse.reshape(pixels.shape[:2]) + 1
+
+
+def _split_pieces(labels: np.ndarray) -> np.ndarray:
+    """Each 4-connected piece of each label becomes its own label 1..k."""
+    out = np.zeros(labels.shape, np.int64)
+    top = 0
+    for k, box in enumerate(ndimage.find_objects(labels), start=1):
+        if box is None:
+            continue
+        pieces, n = ndimage.label(labels[box] == k, structure=FOUR)
+        out[box] = np.where(pieces > 0, pieces + top, out[box])
+        top += n
+    return out
+
+
+def _merge_small(labels: np.ndarray, min_cells: int) -> np.ndarray:
+    """Merge rooms under ``min_cells`` into the neighbour with the longest shared border."""
+    while True:
+        sizes = np.bincount(labels.ravel())
+        sizes[0] = 0
+        live = np.flatnonzero(sizes)
+        small = live[sizes[live] < min_cells]
+        if len(live) <= 1 or len(small) == 0:
+            break
+        k = int(small[np.argmin(sizes[small])])
+        box = _grow(ndimage.find_objects(labels, max_label=k)[k - 1], labels.shape)
+        part = labels[box]
+        ring = ndimage.binary_dilation(part == k, FOUR) & (part != k) & (part > 0)
+        if not ring.any():  # an island: nothing to merge into (cannot happen on one component)
+            break
+        target = int(np.bincount(part[ring]).argmax())
+        part[part == k] = target
+    _, dense = np.unique(labels, return_inverse=True)
+    dense = dense.reshape(labels.shape)
+    return dense if labels.min() == 0 else dense + 1
+
+
+def _grow(box: tuple[slice, slice], shape: tuple[int, int]) -> tuple[slice, slice]:
+    return tuple(slice(max(0, s.start - 1), min(n, s.stop + 1)) for s, n in zip(box, shape))
