@@ -13,6 +13,7 @@ import antpath
 from antpath.aco.presets import PRESETS
 from antpath.grid import GridMap
 from antpath.metrics import count_turns, path_length, validate_path
+from conftest import pocket_map
 
 PRESET_NAMES = sorted(PRESETS)
 
@@ -95,10 +96,7 @@ def test_history_records_every_iteration():
 
 def test_deadlocked_ants_are_counted_and_dropped():
     # a dead-end pocket right beside the start: many ants wander in and get stuck
-    blocked = np.zeros((7, 7), dtype=bool)
-    blocked[1:6, 1] = blocked[1, 1:4] = blocked[5, 1:4] = True
-    blocked[2:5, 3] = False
-    grid = GridMap(blocked)
+    grid, _, _ = pocket_map()
     r = antpath.plan(grid, (3, 2), (3, 6), algorithm="aco", seed=0, ants=30, iterations=5, beta=0.0)
     assert sum(r.history["deadlocked"]) > 0
     assert all(a + d == 30 for a, d in zip(r.history["arrived"], r.history["deadlocked"]))
@@ -148,10 +146,7 @@ def test_backtracking_ants_all_arrive_exactly_when_a_path_exists(case, preset, s
 
 
 def test_backtracking_rescues_ants_from_the_pocket():
-    blocked = np.zeros((7, 7), dtype=bool)
-    blocked[1:6, 1] = blocked[1, 1:4] = blocked[5, 1:4] = True
-    blocked[2:5, 3] = False
-    grid = GridMap(blocked)
+    grid, _, _ = pocket_map()
     plain = antpath.plan(grid, (3, 2), (3, 6), algorithm="aco", seed=0, ants=30, iterations=5, beta=0.0)
     rescued = antpath.plan(grid, (3, 2), (3, 6), algorithm="aco", seed=0, ants=30, iterations=5, beta=0.0,
                            backtrack=True)

@@ -12,7 +12,6 @@ from pathlib import Path
 
 import pytest
 
-import antpath.cli as cli
 from antpath.errors import InvalidParameter, MapNotFound
 from antpath.experiments.bench import (
     bench_specs,
@@ -29,6 +28,7 @@ from antpath.experiments.bench.runs import PROBE_ITERATIONS
 from antpath.experiments.bench.scenarios import parse_buckets, spread
 from antpath.experiments.campaign import read_rows
 from antpath.io.movingai import Scenario
+from conftest import run
 
 SQRT2 = math.sqrt(2.0)
 
@@ -55,12 +55,6 @@ def write_tiny(folder: Path, published_b: str = "6.00000000", map_field: str = "
         scen_line(1, map_field, (0, 0), (2, 4), published_b),
     ]) + "\n")
     return scen
-
-
-def run(capsys, *argv) -> tuple[int, str, str]:
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def fake_scenarios(bucket_sizes: dict[int, int]) -> list[Scenario]:

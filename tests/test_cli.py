@@ -19,6 +19,7 @@ import antpath.cli as cli
 from antpath.grid import GridMap
 from antpath.metrics import validate_path
 from antpath.planner import algorithm_names
+from conftest import run
 
 SQRT2 = math.sqrt(2.0)
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -47,12 +48,6 @@ def write(tmp_path: Path, name: str, content: str | bytes) -> Path:
     else:
         path.write_text(content)
     return path
-
-
-def run(capsys, *argv) -> tuple[int, str, str]:
-    code = cli.main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 @pytest.fixture

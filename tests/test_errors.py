@@ -45,6 +45,7 @@ from antpath.grid import GridMap
 from antpath.io import _files
 from antpath.metrics import validate_path
 from antpath.planner import algorithm_names, colony_presets
+from conftest import assert_one_line_error
 
 DOCS = Path(__file__).resolve().parents[1] / "docs" / "errors.md"
 OPEN = "0 0 0\n0 0 0\n0 0 0\n"  # 3x3, all free
@@ -294,18 +295,6 @@ def run_cli(capsys, argv: list[str]) -> tuple[int, str, str]:
     code = cli.main(["plan", *argv])
     out, err = capsys.readouterr()
     return code, out, err
-
-
-def assert_one_line_error(code: int, out: str, err: str, words: list[str], exit_code: int = 2) -> str:
-    assert code == exit_code, err
-    assert out == ""
-    assert "Traceback" not in err
-    lines = err.splitlines()
-    assert len(lines) == 1, err
-    assert lines[0].startswith("antpath: error: ")
-    for word in words:
-        assert word.lower() in lines[0].lower(), lines[0]
-    return lines[0]
 
 
 # -- the table, row by row -------------------------------------------------------------------

@@ -7,8 +7,6 @@ that are missing: no finished run lost, none duplicated, no half-written row.
 
 from __future__ import annotations
 
-import os
-import signal
 import subprocess
 import sys
 import time
@@ -20,6 +18,7 @@ import antpath
 from antpath.cli import main
 from antpath.experiments.campaign import read_rows
 from antpath.grid import GridMap
+from conftest import kill_group
 
 
 def kill_when_rows(argv: list[str], csv: Path, rows: int) -> None:
@@ -33,11 +32,8 @@ def kill_when_rows(argv: list[str], csv: Path, rows: int) -> None:
                 break
             time.sleep(0.005)
         assert proc.poll() is None, "the command ended before it could be killed: " + proc.stderr.read().decode()
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.wait()
     finally:
-        if proc.poll() is None:  # pragma: no cover - only when the assert above fails
-            os.killpg(proc.pid, signal.SIGKILL)
+        kill_group(proc)
         proc.stderr.close()
 
 

@@ -102,16 +102,6 @@ def test_benchmark_grids_get_the_papers_numbers(benchmarks_dir, tmp_path):
     assert "6.875" in small and "33.509" in large.split("## Ablation")[0]
 
 
-@pytest.fixture(scope="module")
-def dask_client():
-    distributed = pytest.importorskip("dask.distributed", reason="dask[distributed] is not installed")
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
-    client = distributed.Client(cluster)
-    yield client
-    client.close()
-    cluster.close()
-
-
 def test_reproduction_on_dask_equals_local(tmp_path, dask_client):
     args = dict(maps=["demo20"], algorithms=["aco", "tiaco"], seeds=3, quick=True, figures=False, progress=False)
     local = reproduce(out=tmp_path / "local", **args)

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import io
-import os
-import signal
 import subprocess
 import sys
 import time
@@ -21,6 +19,7 @@ from antpath.experiments.campaign import (
     run_campaign,
     trim_partial_line,
 )
+from conftest import kill_group
 
 SMALL = {"ants": 10, "iterations": 10}
 
@@ -140,11 +139,8 @@ def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path, jobs):
                 break
             time.sleep(0.01)
         assert proc.poll() is None, proc.stderr.read().decode()
-        os.killpg(proc.pid, signal.SIGKILL)  # the campaign and its workers, mid-run
-        proc.wait()
     finally:
-        if proc.poll() is None:  # pragma: no cover - only when the assert above fails
-            os.killpg(proc.pid, signal.SIGKILL)
+        kill_group(proc)  # the campaign and its workers, mid-run
         proc.stderr.close()
     written = len(read_rows(out))
     assert 20 <= written < 400
@@ -178,17 +174,6 @@ def test_missing_dask_is_one_clear_error(tmp_path, monkeypatch):
         run_campaign(small_specs(1), tmp_path / "runs.csv", scheduler="tcp://127.0.0.1:1", progress=False)
     assert str(err.value) == DASK_MISSING
     assert not (tmp_path / "runs.csv").exists()
-
-
-@pytest.fixture(scope="module")
-def dask_client():
-    distributed = pytest.importorskip("dask.distributed", reason="dask[distributed] is not installed")
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                       dashboard_address=None)
-    client = distributed.Client(cluster)
-    yield client
-    client.close()
-    cluster.close()
 
 
 def test_dask_rows_equal_local_rows(tmp_path, dask_client):
