@@ -1,4 +1,4 @@
-"""The colony animation: frames are checked re-runs, written as a GIF."""
+"""The colony animation: frames recorded from the run itself, written as a GIF."""
 
 from __future__ import annotations
 
@@ -9,12 +9,19 @@ from PIL import Image
 import antpath
 import antpath.metrics
 from antpath.cli import main
-from antpath.viz.animation import colony_frames, save_animation
+from antpath.viz.animation import FrameRecorder, save_animation
 
 
 @pytest.fixture(scope="module")
 def grid():
     return antpath.load_map("demo20")
+
+
+def colony_frames(grid, *, algorithm, seed, every=1, **parameters):
+    """The frames of one plan() run, recorded through its on_iteration hook."""
+    recorder = FrameRecorder(every)
+    result = antpath.plan(grid, algorithm=algorithm, seed=seed, on_iteration=recorder, **parameters)
+    return recorder.frames(result)
 
 
 @pytest.mark.parametrize("algorithm", ["aco", "tiaco"])
@@ -62,3 +69,14 @@ def test_plan_animate_flag(tmp_path, capsys):
     assert main(["plan", "demo20", "--algorithm", "aco", "--iterations", "2",
                  "--animate", str(tmp_path / "missing" / "a.gif")]) == 2
     assert "cannot write animation" in capsys.readouterr().err
+
+
+def test_animate_when_start_equals_goal_prints_the_table_and_says_why_no_gif(tmp_path, capsys):
+    out = tmp_path / "colony.gif"
+    code = main(["plan", "demo20", "--algorithm", "tiaco", "--start", "0,0", "--goal", "0,0", "--seed", "1",
+                 "--animate", str(out)])
+    captured = capsys.readouterr()
+    assert code == 0 and "Traceback" not in captured.err
+    assert "tiaco" in captured.out and "0.0000" in captured.out
+    assert "start equals goal" in captured.err and "no GIF written" in captured.err
+    assert not out.exists()

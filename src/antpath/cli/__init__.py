@@ -165,6 +165,15 @@ def add_plan_parser(subparsers: Any) -> None:
     p.set_defaults(run=run_plan)
 
 
+def _check_animate_target(path: str, algorithm: str) -> None:
+    """Refuse up front what ``--animate`` cannot do (before any run)."""
+    if not str(path).lower().endswith(".gif"):
+        raise InvalidParameter(f"--animate {path}: the animation is a GIF; name the file FILE.gif")
+    if algorithm not in colony_presets():
+        raise InvalidParameter(
+            f"--animate needs one colony algorithm ({', '.join(colony_presets())}), got {algorithm!r}")
+
+
 def _check_plot_target(path: str) -> None:
     from ..viz.paths import supported_formats
 
@@ -275,9 +284,9 @@ def run_plan(args: argparse.Namespace) -> int:
         _check_plot_target(args.plot)
     recorder = None
     if args.animate is not None:
-        from ..viz.animation import FrameRecorder, check_target
+        from ..viz.animation import FrameRecorder
 
-        check_target(args.animate, args.algorithm)
+        _check_animate_target(args.animate, args.algorithm)
         recorder = FrameRecorder()
     original = load_map(args.map, threshold=args.threshold, unknown_as_free=args.unknown_as_free)
     default_start, default_goal = original.corners

@@ -1,17 +1,19 @@
 """A GIF of a colony run, iteration by iteration: pheromone, that iteration's best walk,
 best so far.
 
-The frames come from one run: :func:`antpath.plan` calls ``on_iteration`` after every
-iteration with the current pheromone and walks, which does not change the run (a test
-holds the watched and the unwatched run equal), so every frame is exact for every preset.
+The frames come from the run itself: a :class:`FrameRecorder` passed as ``on_iteration``
+to :func:`antpath.plan` keeps the pheromone and walks after every iteration, which does
+not change the run (a test holds the watched and the unwatched run equal), so every frame
+is exact for every preset. Drawing only: this module never plans.
 
 Examples
 --------
 >>> import antpath
->>> from antpath.viz.animation import colony_frames
+>>> from antpath.viz.animation import FrameRecorder
 >>> grid = antpath.load_map("demo20")
->>> frames = colony_frames(grid, algorithm="tiaco", seed=1, ants=10, iterations=4)
->>> [f.iteration for f in frames]
+>>> recorder = FrameRecorder()
+>>> result = antpath.plan(grid, algorithm="tiaco", seed=1, ants=10, iterations=4, on_iteration=recorder)
+>>> [f.iteration for f in recorder.frames(result)]
 [1, 2, 3, 4]
 """
 
@@ -21,12 +23,11 @@ import math
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from ..errors import AnimationWriteError, InvalidParameter
-from ..grid import Cell, GridMap
+from ..grid import GridMap
 from ..metrics import count_turns, path_length
 from ..result import PlanResult
 
@@ -71,32 +72,6 @@ class FrameRecorder:
                                          length=path_length(best) if best else math.inf, turns=count_turns(best))
             frames.append(Frame(n, result, walk))
         return frames
-
-
-def colony_frames(
-    grid: GridMap,
-    start: Cell | None = None,
-    goal: Cell | None = None,
-    *,
-    algorithm: str = "tiaco",
-    seed: int = 0,
-    every: int = 1,
-    **parameters: Any,
-) -> list[Frame]:
-    """Run a colony once and return one frame per ``every`` iterations (and the first and last).
-
-    Raises
-    ------
-    InvalidParameter
-        When ``algorithm`` is not a colony preset, or the run has no iterations (start == goal).
-    """
-    from ..planner import colony_presets, plan
-
-    if algorithm not in colony_presets():
-        raise InvalidParameter(f"{algorithm} is not a colony planner: there is nothing to animate")
-    recorder = FrameRecorder(every)
-    full = plan(grid, start, goal, algorithm=algorithm, seed=seed, on_iteration=recorder, **parameters)
-    return recorder.frames(full)
 
 
 def _title(frame: Frame, total: int) -> str:
@@ -184,35 +159,6 @@ def save_animation(
     durations = [duration] * (len(images) - 1) + [duration * 8]  # hold the last frame
     images[0].save(path, save_all=True, append_images=images[1:], duration=durations, loop=0, optimize=True)
     return len(images)
-
-
-def save_colony_animation(
-    grid: GridMap,
-    path: str | os.PathLike,
-    start: Cell | None = None,
-    goal: Cell | None = None,
-    *,
-    algorithm: str = "tiaco",
-    seed: int = 0,
-    every: int = 1,
-    fps: float = 8.0,
-    **parameters: Any,
-) -> list[Frame]:
-    """Run and draw a colony as ``path`` (a .gif); returns the frames."""
-    frames = colony_frames(grid, start, goal, algorithm=algorithm, seed=seed, every=every, **parameters)
-    save_animation(grid, frames, path, optimum=frames[-1].result.optimal_length, fps=fps)
-    return frames
-
-
-def check_target(path: str, algorithm: str) -> None:
-    """Refuse up front what ``antpath plan --animate`` cannot do (before any run)."""
-    from ..planner import colony_presets
-
-    if not str(path).lower().endswith(".gif"):
-        raise InvalidParameter(f"--animate {path}: the animation is a GIF; name the file FILE.gif")
-    if algorithm not in colony_presets():
-        raise InvalidParameter(
-            f"--animate needs one colony algorithm ({', '.join(colony_presets())}), got {algorithm!r}")
 
 
 def write_for_cli(grid: GridMap, frames: Sequence[Frame], path: str) -> int:
