@@ -57,6 +57,8 @@ from ..grid import GridMap
 FIGURE_FORMATS = (".png", ".pdf", ".svg")
 KINDS = {"lane": ("tab:blue", "lanes"), "transit": ("tab:orange", "transits"), "edge": ("tab:green", "edge pass")}
 WALL, UNKNOWN_GREY, MISSED, FORBIDDEN = "#000000", "#c8c8c8", "#e7298a", "#e41a1c"
+#: free floor no plan can clean (farther than r from every reachable centre)
+OUT_OF_REACH = "#eeeeee"
 #: light room tints (cycled by label)
 ROOM_TINTS = ("#dbe9f6", "#fde0c5", "#d9f0d3", "#e7dcf2", "#fff5bf", "#d4f1f1", "#f9d5e5", "#e2e2d0")
 _DPI = 110
@@ -92,6 +94,9 @@ def _background(grid: GridMap, result: CoverResult, unknown: np.ndarray | None) 
         unknown = blocked & ~ndimage.binary_dilation(~blocked, structure=np.ones((5, 5), bool))
     elif np.shape(unknown) != grid.shape:
         raise InvalidParameter(f"the unknown mask has shape {np.shape(unknown)} but the map is {grid.shape}")
+    sweepable = _mask(result, "sweepable", grid.shape)
+    if sweepable is not None:
+        rgb[~blocked & ~sweepable.astype(bool)] = _rgb(OUT_OF_REACH)
     rgb[blocked] = _rgb(WALL)
     rgb[blocked & np.asarray(unknown, dtype=bool)] = _rgb(UNKNOWN_GREY)
     forbidden = _mask(result, "forbidden", grid.shape)
@@ -191,7 +196,10 @@ def _draw_plan(ax: Axes, grid: GridMap, result: CoverResult, frame: _Frame,
         zone.set_linewidth(0)
     width = _line_width(frame)
     metres = _kind_metres(result, frame.res)
-    for kind, cells in _kind_polylines(result).items():
+    polylines = _kind_polylines(result)
+    # lanes, transits, edge pass in that order, then any other kind
+    for kind in sorted(polylines, key=lambda k: (list(KINDS).index(k) if k in KINDS else len(KINDS), k)):
+        cells = polylines[kind]
         colour, label = KINDS.get(kind, ("tab:gray", kind))
         x, y = frame.xy(cells)
         ax.plot(x, y, color=colour, linewidth=width if kind != "transit" else 0.8 * width, solid_capstyle="butt")
@@ -208,6 +216,7 @@ def _draw_plan(ax: Axes, grid: GridMap, result: CoverResult, frame: _Frame,
         handles.append(Patch(facecolor="#f1a1a1", edgecolor=FORBIDDEN, hatch="////", label="keepout (forbidden)"))
     missed = _missed(result, grid.shape)
     if missed is not None:
+        handles.append(Patch(facecolor=OUT_OF_REACH, edgecolor="0.6", label="free, not sweepable"))
         sweepable = int(np.asarray(result.sweepable).sum())
         share = f", {missed.sum() / sweepable:.1%}" if sweepable else ""
         handles.append(Patch(facecolor=MISSED, label=f"missed sweepable ({int(missed.sum())} cells{share})"))
@@ -234,7 +243,7 @@ def _draw_passes(fig: Figure, ax: Axes, grid: GridMap, result: CoverResult, fram
     colours = ListedColormap(_passes_colours(top))
     image = ax.imshow(np.ma.masked_less(passes, 1), extent=frame.extent, origin="upper",
                       interpolation="nearest", cmap=colours, norm=BoundaryNorm(bounds, colours.N))
-    ticks = np.arange(1, top + 1) if top <= 10 else None
+    ticks = np.arange(1, top + 1) if top <= 10 else np.unique(np.linspace(1, top, 7).round())
     bar = fig.colorbar(image, ax=ax, ticks=ticks, shrink=0.85, pad=0.02)
     bar.set_label("passes (footprint entries per cell)", fontsize=8)
     bar.ax.tick_params(labelsize=7)
@@ -504,6 +513,9 @@ def save_cover_animation(
     canvas = FigureCanvasAgg(fig)
     ax = fig.add_subplot()
     artists = _animation_artists(ax, grid, result, frame, unknown, radius)
+    ax.set_title(f"{result.map_name or 'map'}: driven 0.0 of 0.0 m, cleaned 0.0% of sweepable", fontsize=9)
+    canvas.draw()
+    fig.set_layout_engine("none")  # lay out once: constrained layout per frame doubles the time
     images = [_draw_frame(canvas, ax, artists, grid, result, frame, first, t, covered)
               for t in np.linspace(0, max(len(result.path) - 1, 0), int(frames))]
     try:
