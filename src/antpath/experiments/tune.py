@@ -208,9 +208,10 @@ def parse_problem(entry: str, maps_dir: Path) -> Problem:
     if entry.startswith("random:"):
         try:
             _, seed, size, density = entry.split(":")
-            grid = generated_map(int(seed), int(size), float(density))
+            numbers = int(seed), int(size), float(density)
         except ValueError:
             raise InvalidParameter(f"{entry}: write random:SEED:SIZE:DENSITY, e.g. random:1:30:0.25") from None
+        grid = generated_map(*numbers)
         path = maps_dir / f"{grid.name}.txt"
         if not path.exists():
             maps_dir.mkdir(parents=True, exist_ok=True)
