@@ -1,0 +1,179 @@
+"""The cleaning-coverage targets of issue 11, measured on the shared and the generated floor plans.
+
+A plain script, not a test: it prints a markdown table, one row per map and robot radius,
+and the command that made it. Per row, against the contract of docs/coverage.md:
+
+- coverage of the sweepable cells and of all free cells (target >= 99.0 % of sweepable);
+- path points outside the reachable set or on a forbidden cell, and the validator's problem
+  count (moves, corner cuts, dock to dock) (target 0 and 0);
+- overlap, the mean passes over covered cells (target <= 1.3);
+- length / (sweepable area / tool width): 1.0 is a perfect single sweep (target <= 1.25);
+- execution time (length / 0.3 m/s + rotation / 0.52 rad/s);
+- the ordering's cost beside the yardstick's on the same instances, and the gap;
+- end-to-end seconds (compile time and the yardstick apart) and seconds per stage.
+
+Maps: the shared ROS floor plans in ``../shared/benchmarks/floorplans`` (aws_small_house,
+aws_bookstore, nav2 depot with ``depot_keepout.yaml`` as its keepout mask, nav2
+warehouse, turtlebot3), skipped with a message when that folder is absent, and N plans of
+``antpath generate floorplan`` (seeds 0..N-1, 14 x 10 m at 0.05 m; odd seeds with keepout
+zones). Radii 0.15 m and 0.3 m, tool width 2r, default options otherwise.
+
+    python benchmarks/coverage.py                  # every shared map, 10 generated plans
+    python benchmarks/coverage.py --quick          # turtlebot3, aws_small_house, 2 generated plans
+    python benchmarks/coverage.py --generated 4 --radii 0.3 --order nn2opt --jsonl rows.jsonl
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import shlex
+import sys
+import time
+import traceback
+from pathlib import Path
+
+import numpy as np
+
+import antpath
+from antpath.coverage.generate import generate_floorplan
+from antpath.coverage.planner import STAGES, cover
+from antpath.coverage.validate import validate_cover_path
+
+FLOORPLANS = Path(__file__).resolve().parents[1].parent / "shared" / "benchmarks" / "floorplans"
+#: label, map, keepout mask (relative to FLOORPLANS)
+SHARED = (
+    ("aws_small_house", "aws_small_house/map.yaml", None),
+    ("aws_bookstore", "aws_bookstore/map.yaml", None),
+    ("depot+keepout", "nav2/depot.yaml", "nav2/depot_keepout.yaml"),
+    ("warehouse", "nav2/warehouse.yaml", None),
+    ("turtlebot3", "turtlebot3/map.yaml", None),
+)
+QUICK_SHARED = ("turtlebot3", "aws_small_house")
+TARGETS = dict(coverage=0.99, overlap=1.3, length_ratio=1.25)
+
+
+def cases(args: argparse.Namespace) -> list[tuple[str, antpath.GridMap, object]]:
+    """(label, grid, keepout) for every map of the run."""
+    out = []
+    wanted = set(args.maps.split(",")) if args.maps else (set(QUICK_SHARED) if args.quick else None)
+    if not FLOORPLANS.is_dir():
+        print(f"(shared floor plans skipped: {FLOORPLANS} not found beside the checkout)\n")
+    else:
+        for label, map_file, keepout in SHARED:
+            if wanted is None or label in wanted:
+                out.append((label, antpath.load_map(FLOORPLANS / map_file),
+                            str(FLOORPLANS / keepout) if keepout else None))
+    for seed in range(args.generated):
+        plan = generate_floorplan(seed, keepout=seed % 2 == 1)
+        label = f"generated seed {seed}" + (" +keepout" if plan.keepout is not None else "")
+        out.append((label, plan.grid, plan.keepout))
+    return out
+
+
+def measure(label: str, grid: antpath.GridMap, keepout, radius_m: float, args: argparse.Namespace) -> dict:
+    """One plan and its figures; an error becomes a row saying so."""
+    row = dict(map=label, radius_m=radius_m, cells=grid.n_cells)
+    try:
+        t0 = time.perf_counter()
+        r = cover(grid, robot_radius_m=radius_m, keepout=keepout, order=args.order, seed=args.seed,
+                  yardstick=not args.no_yardstick)
+        wall = time.perf_counter() - t0
+    except Exception as exc:  # a benchmark reports every map, also the one that fails
+        traceback.print_exc(file=sys.stderr)
+        return dict(row, error=f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}")
+    path = np.asarray(r.path)
+    bad = ~r.reachable[path[:, 0], path[:, 1]]
+    if r.forbidden is not None:
+        bad |= np.asarray(r.forbidden)[path[:, 0], path[:, 1]]
+    problems = validate_cover_path(path, r.reachable, dock=r.start, forbidden=r.forbidden, limit=10**9)
+    sweepable_m2 = int(r.sweepable.sum()) * grid.resolution**2
+    tool_m = r.parameters.get("tool_width_m", 2 * radius_m)
+    return dict(
+        row, coverage=r.coverage, coverage_free=r.coverage_free, outside=int(bad.sum()),
+        problems=len(problems), overlap=r.overlap, length_m=r.length_m,
+        length_ratio=r.length_m / (sweepable_m2 / tool_m) if sweepable_m2 else float("nan"),
+        execution_s=r.execution_s, order=r.order, order_cost=r.order_cost, yardstick_cost=r.yardstick_cost,
+        yardstick_method=r.yardstick_method, gap=r.order_gap, seconds=r.seconds,
+        compile_seconds=r.compile_seconds, wall_seconds=wall,
+        stages={k: r.stage_seconds.get(k, 0.0) for k in (*STAGES, "yardstick")},
+    )
+
+
+def _mark(ok: bool) -> str:
+    return "" if ok else " ✗"
+
+
+def _cell(row: dict) -> str:
+    if "error" in row:
+        return f"| {row['map']} | {row['radius_m']:g} | error: {row['error']} |" + " |" * 12
+    gap = "" if row["gap"] is None else f"{row['gap']:+.1%}"
+    cost = "" if row["order_cost"] is None else f"{row['order_cost']:.1f}"
+    yard = "" if row["yardstick_cost"] is None else f"{row['yardstick_cost']:.1f}"
+    stages = " / ".join(f"{row['stages'][k]:.2f}" for k in STAGES)
+    return (
+        f"| {row['map']} | {row['radius_m']:g} "
+        f"| {row['coverage']:.2%}{_mark(row['coverage'] >= TARGETS['coverage'])} | {row['coverage_free']:.2%} "
+        f"| {row['outside']}{_mark(row['outside'] == 0)} | {row['problems']}{_mark(row['problems'] == 0)} "
+        f"| {row['overlap']:.2f}{_mark(row['overlap'] <= TARGETS['overlap'])} "
+        f"| {row['length_ratio']:.2f}{_mark(row['length_ratio'] <= TARGETS['length_ratio'])} "
+        f"| {row['execution_s']:.0f} | {cost} | {yard} | {gap} "
+        f"| {row['seconds']:.2f} | {row['compile_seconds']:.2f} | {stages} |"
+    )
+
+
+def print_table(rows: list[dict]) -> None:
+    print("| map | r m | coverage of sweepable | coverage of free | points outside reachable "
+          "| validator problems | overlap | length / (A/w) | execution s | order cost m | yardstick m "
+          f"| gap | seconds | compile s | {' / '.join(STAGES)} s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for row in rows:
+        print(_cell(row))
+    done = [r for r in rows if "error" not in r]
+    met = [r for r in done if r["coverage"] >= TARGETS["coverage"] and r["outside"] == 0 and r["problems"] == 0
+           and r["overlap"] <= TARGETS["overlap"] and r["length_ratio"] <= TARGETS["length_ratio"]]
+    print(f"\n✗ = misses its target (coverage >= 99.0 %, 0 outside, 0 problems, overlap <= 1.3, "
+          f"length <= 1.25 A/w). All targets met on {len(met)} of {len(rows)} rows"
+          f"{'' if len(done) == len(rows) else f'; {len(rows) - len(done)} rows failed with an error'}.")
+    gaps = [r["gap"] for r in done if r["gap"] is not None]
+    if gaps:
+        print(f"Order cost against the yardstick: median gap {np.median(gaps):+.2%}, worst {max(gaps):+.2%} "
+              f"over {len(gaps)} rows.")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--quick", action="store_true", help="turtlebot3, aws_small_house and 2 generated plans")
+    parser.add_argument("--generated", type=int, default=None, help="generated plans, seeds 0..N-1 (default 10)")
+    parser.add_argument("--maps", default="", help="comma-separated shared map labels (default: all)")
+    parser.add_argument("--radii", default="0.15,0.3", help="robot radii in metres (default 0.15,0.3)")
+    parser.add_argument("--order", default="aco", help="ordering method (default aco, the pipeline's default)")
+    parser.add_argument("--seed", type=int, default=0, help="the ordering's seed (default 0)")
+    parser.add_argument("--no-yardstick", action="store_true", help="skip the yardstick (faster, no gap column)")
+    parser.add_argument("--jsonl", type=Path, help="also append one JSON object per row to this file")
+    args = parser.parse_args()
+    if args.generated is None:
+        args.generated = 2 if args.quick else 10
+    radii = [float(v) for v in args.radii.split(",")]
+
+    command = shlex.join(["python", "benchmarks/coverage.py", *sys.argv[1:]])
+    print(f"command: `{command}`\n")
+    print(f"machine: {platform.platform()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+          f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}\n")
+    rows = []
+    for label, grid, keepout in cases(args):
+        for radius in radii:
+            row = measure(label, grid, keepout, radius, args)
+            rows.append(row)
+            print(f"  {label} r={radius:g}: " + (row.get("error") or f"{row['coverage']:.2%} in {row['seconds']:.2f} s"),
+                  file=sys.stderr, flush=True)
+            if args.jsonl:
+                with args.jsonl.open("a") as out:
+                    out.write(json.dumps(row) + "\n")
+    print_table(rows)
+
+
+if __name__ == "__main__":
+    main()
