@@ -180,6 +180,8 @@ CLAIMS = (
     Claim("T-IACO yields fewer turns", "turns", "number of turns"),
 )
 COMPARATORS = ("aco", "acs")
+#: the readings of T-IACO whose claims are tested, each its own family for the Holm correction
+READINGS = ("tiaco", "tiaco-printed", "tiaco-step")
 
 
 @dataclass
@@ -189,6 +191,7 @@ class Test:
     comparator: str
     result: Comparison
     holm_p: float = math.nan
+    reading: str = "tiaco"
 
     @property
     def verdict(self) -> str:
@@ -201,7 +204,7 @@ class Test:
         r = self.result
         verdict = self.verdict
         return (
-            f"On {self.map} ({r.n_x} seeds), \"{self.claim.text}\" than {label(self.comparator)} "
+            f"On {self.map} ({r.n_x} seeds), {self.reading}: \"{self.claim.text}\" than {label(self.comparator)} "
             f"({self.claim.what}): **{verdict}**: one-sided Mann-Whitney p = {r.p_value:.3g} "
             f"(Holm-adjusted {self.holm_p:.3g}); medians {_num(r.median_x) if self.claim.column != 'length' else _fmt(r.median_x)}"
             f" vs {_num(r.median_y) if self.claim.column != 'length' else _fmt(r.median_y)}; "
@@ -210,39 +213,44 @@ class Test:
 
 
 def claim_tests(rows: Rows, sizes: Mapping[str, str]) -> list[Test]:
-    """Every claim x map x comparator that the rows allow, with Holm-adjusted p-values."""
+    """Every reading x claim x map x comparator the rows allow; Holm-adjusted per reading."""
     tests = []
     by = group(rows, "map", "algorithm")
     maps = list(dict.fromkeys(r["map"] for r in rows))
-    for claim in CLAIMS:
-        for m in maps:
-            if claim.complex_only and sizes[m] != "30x30":
-                continue
-            ours = by.get((m, "tiaco"))
-            for comparator in COMPARATORS:
-                theirs = by.get((m, comparator))
-                if not ours or not theirs:
+    for reading in READINGS:
+        family = []
+        for claim in CLAIMS:
+            for m in maps:
+                if claim.complex_only and sizes[m] != "30x30":
                     continue
-                x = [float(r[claim.column]) for r in ours if r["found"] == "True"]
-                y = [float(r[claim.column]) for r in theirs if r["found"] == "True"]
-                if x and y:
-                    tests.append(Test(claim, map_label(m), comparator, compare(x, y)))
-    for test, adjusted in zip(tests, holm([t.result.p_value for t in tests])):
-        test.holm_p = adjusted
+                ours = by.get((m, reading))
+                for comparator in COMPARATORS:
+                    theirs = by.get((m, comparator))
+                    if not ours or not theirs:
+                        continue
+                    x = [float(r[claim.column]) for r in ours if r["found"] == "True"]
+                    y = [float(r[claim.column]) for r in theirs if r["found"] == "True"]
+                    if x and y:
+                        family.append(Test(claim, map_label(m), comparator, compare(x, y), reading=reading))
+        # each reading is its own reproduction of the paper: one family of tests each
+        for test, adjusted in zip(family, holm([t.result.p_value for t in family])):
+            test.holm_p = adjusted
+        tests += family
     return tests
 
 
 def statistics_section(tests: Sequence[Test]) -> list[str]:
     lines = [
         "Each claim of the paper is tested per map against each comparator with the one-sided "
-        "Mann-Whitney U test (H1: T-IACO's values are lower), alpha = 0.05, Holm-adjusted over "
-        "every test below. Effect sizes: P(T-IACO lower) is the common-language effect size "
+        "Mann-Whitney U test (H1: T-IACO's values are lower), alpha = 0.05, for each reading of "
+        "T-IACO (tiaco, tiaco-printed, tiaco-step), Holm-adjusted over the tests of that reading. "
+        "Effect sizes: P(T-IACO lower) is the common-language effect size "
         "(ties count half; 0.5 = no difference) and r = 2P - 1 the rank-biserial correlation. "
         "\"Supported\" means supported on these maps and seeds, nothing more.",
         "",
     ]
-    header = ("claim", "map", "vs", "p (one-sided)", "Holm p", "P(T-IACO lower)", "r", "verdict")
-    body = [[t.claim.text, t.map, t.comparator, f"{t.result.p_value:.3g}", f"{t.holm_p:.3g}",
+    header = ("reading", "claim", "map", "vs", "p (one-sided)", "Holm p", "P(T-IACO lower)", "r", "verdict")
+    body = [[t.reading, t.claim.text, t.map, t.comparator, f"{t.result.p_value:.3g}", f"{t.holm_p:.3g}",
              f"{t.result.cles:.2f}", f"{t.result.rank_biserial:+.2f}", t.verdict] for t in tests]
     lines += _table(header, body)
     lines.append("")
