@@ -74,3 +74,16 @@ def benchmarks_dir() -> Path:
     if not BENCHMARKS.is_dir():
         pytest.skip("../shared/benchmarks not found beside the checkout")
     return BENCHMARKS
+
+
+@pytest.fixture(scope="session")
+def check_cover():
+    """A function asserting a CoverResult's path is valid (moves, corners, reachable, dock to dock)."""
+    from antpath.coverage.validate import validate_cover_path
+
+    def check(result):
+        problems = validate_cover_path(result.path, result.reachable, result.start, forbidden=result.forbidden)
+        assert problems == [], problems[:5]
+        return result
+
+    return check

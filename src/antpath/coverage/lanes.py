@@ -175,9 +175,9 @@ def sweep_path(lanes: CellLanes, variant: Variant) -> tuple[np.ndarray, list[tup
     >>> lanes = place_lanes(boustrophedon(room).cells[0], room, 1.0, 2)
     >>> points, pieces = sweep_path(lanes, VARIANTS[0])
     >>> points.tolist()   # hooks along the top wall, lane, join, lane, hook
-    [[0, 0], [0, 1], [0, 0], [1, 0], [2, 0], [2, 1], [2, 2], [1, 2], [0, 2], [0, 1], [0, 2]]
+    [[0, 0], [0, 1], [0, 0], [1, 0], [2, 0], [2, 1], [2, 2], [1, 2], [0, 2]]
     >>> pieces
-    [('transit', 0, 2), ('lane', 2, 4), ('transit', 4, 6), ('lane', 6, 8), ('transit', 8, 10)]
+    [('transit', 0, 2), ('lane', 2, 4), ('transit', 4, 6), ('lane', 6, 8)]
     """
     cell = lanes.cell
     cols = lanes.columns[::-1] if variant.reverse else lanes.columns
@@ -207,12 +207,13 @@ def sweep_path(lanes: CellLanes, variant: Variant) -> tuple[np.ndarray, list[tup
 
 
 def _mid(a: int, b: int, step: int, toward_prev: bool) -> int:
-    """Where the hooks of the two lanes bounding a gap meet (they overlap by up to one column)."""
+    """How far a lane's hook goes into the gap between lanes ``a`` and ``b``: the lane on the
+    low side walks up to the middle column, the lane on the high side down to the column after
+    it, so the two hooks share no column."""
     lo, hi = sorted((a, b))
-    m_lo, m_hi = (lo + hi) // 2, (lo + hi + 1) // 2
-    # the lane on the low side walks up to m_hi, the lane on the high side down to m_lo
+    mid = (lo + hi) // 2
     at_low = (step == 1) != toward_prev
-    return m_hi if at_low else m_lo
+    return mid if at_low else min(mid + 1, hi)
 
 
 def _hook(parts: list, lanes: CellLanes, side: str, col: int, to_col: int) -> None:

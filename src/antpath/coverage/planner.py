@@ -347,8 +347,7 @@ class _Plan:
         with self.clock("cost_matrix"):
             instance, entries, exits = self._instance(sweep, at, target, res)
         self.nodes += instance.n_nodes
-        with self.clock("ordering"):
-            chosen = self._order(instance)
+        chosen = self._order(instance)
         with self.clock("assembly"):
             for node in chosen.tour[1:]:
                 cell, variant = divmod(node - 1, 4)
@@ -378,13 +377,15 @@ class _Plan:
     def _order(self, instance: GTSPInstance) -> OrderResult:
         methods = ("aco", "nn2opt", "yardstick") if self.order == "best" else (self.order,)
         results = []
-        for method in methods:
-            r = solve(instance, method, seed=self.seed, **({} if method == "yardstick" else self.params))
-            self.compile_seconds += r.compile_seconds
-            results.append(r)
+        with self.clock("ordering"):
+            for method in methods:
+                r = solve(instance, method, seed=self.seed, **({} if method == "yardstick" else self.params))
+                self.compile_seconds += r.compile_seconds
+                results.append(r)
         chosen = min(results, key=lambda r: r.cost)
         ys = [r for r in results if r.method.startswith("yardstick")]
         if self.use_yardstick and not ys:
+            # the yardstick is a measuring stick, not part of planning: timed apart
             t0 = time.perf_counter()
             ys = [solve(instance, "yardstick")]
             self.yardstick_seconds += time.perf_counter() - t0

@@ -1,11 +1,14 @@
 """Exact transits on the reachable set: 8-connected moves, no corner cutting, lengths in cells.
 
-A :class:`MaskGraph` holds the moves among the True cells of a mask as a sparse matrix over
-those cells only (so Dijkstra's arrays are as small as the room). Distances come from
-``scipy.sparse.csgraph.dijkstra`` run from the needed sources only (``indices=``), in
-batches so memory stays bounded; shortest paths are read back from its predecessors, with
-the search cut off just beyond the known length (``limit=``) so a transit explores only the
-ball it needs.
+A :class:`MaskGraph` holds the moves among the True cells of a mask as a neighbour table
+over those cells only (so the search arrays are as small as the room), and the same graph
+as a sparse matrix for ``scipy.sparse.csgraph``. Distances are exact Dijkstra lengths from
+the needed sources only, computed by a compiled bucket-queue Dijkstra (Dial's algorithm):
+every move costs 1 or sqrt(2), so with buckets one unit wide no node of the current bucket
+can improve another of the same bucket and each bucket is final when reached; the search is
+linear in the room's size, several times faster than a binary heap here. Shortest paths are
+read back from its predecessors, the search stopping once the target is settled.
+``tests/test_coverage_plan.py`` holds it equal to ``scipy.sparse.csgraph.dijkstra``.
 
 Examples
 --------
@@ -23,14 +26,68 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from ..errors import NoPath
 from ..grid import MOVES, SQRT2
 
-#: entries of one Dijkstra batch (sources x nodes) kept in memory at once
-BATCH_ENTRIES = 8_000_000
+MOVE_LENGTH = np.array([1.0 if dr == 0 or dc == 0 else SQRT2 for dr, dc in MOVES.tolist()])
+
+
+@njit(cache=True)
+def bucket_dijkstra(nbr, length, source, target, dist, pred, settled):  # pragma: no cover - compiled
+    """Distances from ``source`` (stops once ``target`` >= 0 is settled); fills dist, pred."""
+    n = nbr.shape[0]
+    dist[:] = np.inf
+    pred[:] = -1
+    settled[:] = False
+    cap = 8 * n + 8
+    node = np.empty(cap, np.int64)
+    nxt = np.empty(cap, np.int64)
+    heads = np.full(3, -1, np.int64)  # moves are shorter than 2: a ring of 3 buckets suffices
+    used = 0
+    dist[source] = 0.0
+    node[0], nxt[0], heads[0], used = source, -1, 0, 1
+    k, empty_run = 0, 0
+    while empty_run < 3:
+        e = heads[k % 3]
+        heads[k % 3] = -1
+        empty_run = empty_run + 1 if e < 0 else 0
+        while e >= 0:
+            u = node[e]
+            e = nxt[e]
+            if settled[u] or int(dist[u]) != k:
+                continue  # a stale entry: u was improved into an earlier bucket
+            settled[u] = True
+            if u == target:
+                return
+            for d in range(8):
+                v = nbr[u, d]
+                if v < 0 or settled[v]:
+                    continue
+                nd = dist[u] + length[d]
+                if nd < dist[v] - 1e-12:
+                    dist[v] = nd
+                    pred[v] = u
+                    b = int(nd) % 3
+                    node[used], nxt[used] = v, heads[b]
+                    heads[b] = used
+                    used += 1
+        k += 1
+
+
+@njit(cache=True)
+def many_sources(nbr, length, sources, targets, out):  # pragma: no cover - compiled
+    """out[i, j] = distance from sources[i] to targets[j]."""
+    n = nbr.shape[0]
+    dist = np.empty(n)
+    pred = np.empty(n, np.int64)
+    settled = np.empty(n, np.bool_)
+    for i in range(sources.shape[0]):
+        bucket_dijkstra(nbr, length, sources[i], -1, dist, pred, settled)
+        for j in range(targets.shape[0]):
+            out[i, j] = dist[targets[j]]
 
 
 class MaskGraph:
@@ -54,13 +111,15 @@ class MaskGraph:
         self.index[rows, cols] = np.arange(len(rows))
         padded = np.pad(self.mask, 1)
         src, dst, cost = [], [], []
-        for dr, dc in MOVES.tolist():
+        self.nbr = np.full((len(rows), 8), -1, np.int64)
+        for d, (dr, dc) in enumerate(MOVES.tolist()):
             ok = padded[1 + dr:1 + dr + h, 1 + dc:1 + dc + w] & self.mask
             if dr and dc:  # a diagonal needs both orthogonal cells (no corner cutting)
                 ok &= padded[1 + dr:1 + dr + h, 1:1 + w] & padded[1:1 + h, 1 + dc:1 + dc + w]
             r, c = np.nonzero(ok)
             src.append(self.index[r, c])
             dst.append(self.index[r + dr, c + dc])
+            self.nbr[src[-1], d] = dst[-1]
             cost.append(np.full(len(r), SQRT2 if dr and dc else 1.0))
         n = len(rows)
         self.graph = csr_matrix((np.concatenate(cost), (np.concatenate(src), np.concatenate(dst))), shape=(n, n))
@@ -84,28 +143,28 @@ class MaskGraph:
         out = np.full((len(src), len(dst)), np.inf)
         ok_src = np.flatnonzero(src >= 0)
         ok_dst = np.flatnonzero(dst >= 0)
-        batch = max(1, BATCH_ENTRIES // max(1, self.n_nodes))
-        for k in range(0, len(ok_src), batch):
-            rows = ok_src[k:k + batch]
-            d = dijkstra(self.graph, directed=True, indices=src[rows])
-            out[np.ix_(rows, ok_dst)] = d[:, dst[ok_dst]]
+        if len(ok_src) and len(ok_dst):
+            block = np.empty((len(ok_src), len(ok_dst)))
+            many_sources(self.nbr, MOVE_LENGTH, src[ok_src], dst[ok_dst], block)
+            out[np.ix_(ok_src, ok_dst)] = block
         return out
 
     def path(self, a, b, length: float | None = None) -> np.ndarray:
         """A shortest path from map cell ``a`` to ``b`` (both included), (m, 2) map cells.
 
-        ``length``, when known, bounds the search just beyond it.
+        ``length`` is accepted for callers that know it; the search stops at ``b`` anyway.
         """
-        na, nb = self.node([a, b])
+        na, nb = (int(x) for x in self.node([a, b]))
         if na < 0 or nb < 0:
             raise NoPath(f"no transit from {tuple(a)} to {tuple(b)}: a cell is outside this part of the map")
         if na == nb:
             return np.array([a], np.int64).reshape(1, 2)
-        limit = np.inf if length is None or not math.isfinite(length) else length + 1e-6
-        dist, pred = dijkstra(self.graph, directed=True, indices=int(na), return_predecessors=True, limit=limit)
+        n = self.n_nodes
+        dist, pred, settled = np.empty(n), np.empty(n, np.int64), np.empty(n, np.bool_)
+        bucket_dijkstra(self.nbr, MOVE_LENGTH, na, nb, dist, pred, settled)
         if not math.isfinite(dist[nb]):
             raise NoPath(f"no transit from {tuple(a)} to {tuple(b)} on the reachable cells")
-        chain = [int(nb)]
+        chain = [nb]
         while chain[-1] != na:
             chain.append(int(pred[chain[-1]]))
         return self.cells[chain[::-1]] + self.offset

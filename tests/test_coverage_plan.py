@@ -1,0 +1,147 @@
+"""cover() end to end: valid paths on hand-made maps, options, the validator, a real floor plan."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from scipy.sparse.csgraph import dijkstra
+
+import antpath
+from antpath.coverage.planner import STAGES, cover
+from antpath.coverage.transit import MaskGraph
+from antpath.coverage.validate import InvalidCoverPath, validate_cover_path
+from antpath.errors import InvalidParameter, StartNotReachable
+from antpath.grid import GridMap
+
+
+def house():
+    """Two 2.5 x 2 m rooms (0.05 m cells), a 0.8 m door, a table in the right room."""
+    blocked = np.zeros((40, 101), bool)
+    blocked[:, 50] = True
+    blocked[16:32, 50] = False
+    blocked[4:10, 70:80] = True
+    return GridMap(blocked, resolution=0.05, name="house")
+
+
+def test_open_room_plan_by_hand(check_cover):
+    r = check_cover(cover(GridMap(np.zeros((10, 13), bool)), (5, 5), robot_radius=1, order="nn2opt"))
+    assert r.coverage == 1.0 and r.start == (5, 5)
+    assert r.counts["rooms"] == 1 and r.counts["cells"] == 1
+    assert r.path[0].tolist() == r.path[-1].tolist() == [5, 5]
+    kinds = {s.kind for s in r.segments}
+    assert kinds <= {"lane", "transit"} and "lane" in kinds
+    assert math.isclose(r.length_m, sum(np.hypot(*np.diff(r.path, axis=0).T)))
+
+
+@pytest.mark.parametrize("order", ["nn2opt", "aco", "best", "yardstick"])
+def test_house_every_order(order, check_cover):
+    r = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order=order, seed=3))
+    assert r.coverage >= 0.99
+    assert r.counts["rooms"] == 2
+    assert r.order_cost is not None and r.yardstick_cost is not None
+    assert r.order_cost >= r.yardstick_cost - 1e-6 or order == "best"
+    assert set(STAGES) <= set(r.stage_seconds)
+    assert r.seconds > 0
+
+
+def test_rooms_are_cleaned_one_at_a_time(check_cover):
+    r = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order="nn2opt"))
+    rooms_along = r.rooms[r.path[:, 0], r.path[:, 1]]
+    lanes = np.concatenate([np.arange(s.start, s.end + 1) for s in r.segments if s.kind == "lane"])
+    seq = rooms_along[lanes]
+    assert (np.diff(seq) != 0).sum() == 1  # lanes of room A, then lanes of room B
+
+
+def test_options_edges_angles_keepout(check_cover):
+    grid = house()
+    keep = np.zeros(grid.shape, bool)
+    keep[30:40, 5:20] = True
+    for kw in (dict(edges=True), dict(sweep_angle=0), dict(sweep_angle=90), dict(keepout=keep),
+               dict(rooms="none"), dict(tool_width_m=0.2, lane_overlap=0.0)):
+        r = check_cover(cover(grid, (10, 10), robot_radius_m=0.15, order="nn2opt", **kw))
+        assert r.coverage >= 0.99, kw
+        if "keepout" in kw:
+            assert not r.covered[keep].any() and not r.sweepable[keep].any()
+        if "edges" in kw:
+            assert any(s.kind == "edge" for s in r.segments)
+    assert cover(grid, (10, 10), robot_radius_m=0.15, sweep_angle=0, order="nn2opt").parameters["room_angles"] == [0, 0]
+
+
+def test_default_start_and_seed_determinism():
+    a = cover(house(), robot_radius_m=0.15, order="aco", seed=7)
+    b = cover(house(), robot_radius_m=0.15, order="aco", seed=7)
+    assert a.parameters["start_is_default"] and a.start is not None
+    assert (a.path == b.path).all() and a.order_cost == b.order_cost
+
+
+def test_to_dict_is_json_with_every_field():
+    r = cover(house(), (10, 10), robot_radius_m=0.15, order="nn2opt")
+    d = json.loads(json.dumps(r.to_dict()))
+    for key in ("path", "segments", "coverage", "coverage_free", "overlap", "length_m", "rotations_30",
+                "total_rotation_rad", "execution_s", "transit_m", "order_cost", "yardstick_cost", "seconds",
+                "seed", "parameters", "stage_seconds"):
+        assert key in d
+    assert d["parameters"]["robot_radius_m"] == pytest.approx(0.15)
+
+
+def test_bad_input():
+    with pytest.raises(StartNotReachable):
+        cover(house(), (0, 0), robot_radius_m=0.15)
+    with pytest.raises(InvalidParameter):
+        cover(house(), order="greedy")
+    with pytest.raises(InvalidParameter):
+        cover(house(), sweep_angle=45)
+    with pytest.raises(InvalidParameter):
+        cover(house(), speed_mps=0)
+
+
+def test_validator_catches_jump_corner_cut_forbidden_and_dock():
+    reach = np.ones((4, 4), bool)
+    reach[1, 2] = False
+    forbidden = np.zeros((4, 4), bool)
+    forbidden[3, 3] = True
+    reach[3, 3] = False
+    jump = validate_cover_path(np.array([[0, 0], [0, 2], [0, 1], [0, 0]]), reach, (0, 0))
+    assert any("not a move to an 8-neighbour" in p for p in jump)
+    cut = validate_cover_path(np.array([[1, 1], [2, 2], [1, 1]]), reach, (1, 1))
+    assert any("cuts the corner of (1, 2)" in p for p in cut)
+    bad = validate_cover_path(np.array([[2, 2], [3, 3], [2, 2]]), reach, (2, 2), forbidden=forbidden)
+    assert any("forbidden" in p for p in bad)
+    blocked = validate_cover_path(np.array([[0, 2], [1, 2], [0, 2]]), reach, (0, 2))
+    assert any("not reachable" in p for p in blocked)
+    away = validate_cover_path(np.array([[0, 0], [0, 1]]), reach, (0, 0))
+    assert any("ends at (0, 1)" in p for p in away)
+    with pytest.raises(InvalidCoverPath):
+        validate_cover_path(np.array([[0, 0], [0, 1]]), reach, (0, 0), raise_=True)
+
+
+def test_bucket_dijkstra_equals_scipy():
+    rng = np.random.default_rng(5)
+    mask = rng.random((30, 40)) > 0.25
+    g = MaskGraph(mask)
+    sources = g.cells[rng.choice(g.n_nodes, 6, replace=False)]
+    want = dijkstra(g.graph, directed=True, indices=g.node(sources))
+    got = g.distances(sources, g.cells)
+    assert np.allclose(np.where(np.isinf(want), -1, want), np.where(np.isinf(got), -1, got))
+    a, b = tuple(sources[0]), tuple(sources[1])
+    if np.isfinite(got[0, g.node([b])[0]]):
+        path = g.path(a, b)
+        assert math.isclose(float(np.hypot(*np.diff(path, axis=0).T).sum()), got[0, g.node([b])[0]])
+
+
+def test_exported_from_the_package():
+    assert antpath.cover is cover
+
+
+def test_aws_small_house(benchmarks_dir, check_cover):
+    path = benchmarks_dir / "floorplans" / "aws_small_house" / "map.yaml"
+    if not path.exists():
+        pytest.skip("aws_small_house not in ../shared/benchmarks/floorplans")
+    grid = antpath.load_map(path)
+    r = check_cover(cover(grid, robot_radius_m=0.15, order="nn2opt", yardstick=False))
+    assert r.coverage >= 0.99
+    print(f"aws_small_house r=0.15: coverage {r.coverage:.4f} overlap {r.overlap:.3f} length {r.length_m:.1f} m "
+          f"seconds {r.seconds:.2f} stages {r.stage_seconds}")
