@@ -59,8 +59,10 @@ def test_quick_report_has_tables_paper_numbers_and_verdicts(quick):
     assert "7.135" in demo20 and "46.283" not in demo20  # 20x20 paper numbers beside the 20x20 map
     assert "46.283" in demo30 and "33.509" in demo30
     assert "no_directional" in text and "no_adaptive_rho" in text and "no_high_quality" in text
-    assert text.count('"T-IACO converges in fewer iterations"') == 4  # 2 maps x 2 comparators
-    assert text.count('"T-IACO finds shorter paths on the complex (30x30) map"') == 2  # demo30 only
+    # 2 maps x 2 comparators x 3 readings of T-IACO (tiaco, tiaco-printed, tiaco-step)
+    assert text.count('"T-IACO converges in fewer iterations"') == 4 * 3
+    assert text.count('"T-IACO finds shorter paths on the complex (30x30) map"') == 2 * 3  # demo30 only
+    assert "On demo30 (5 seeds), tiaco-printed: " in text
     assert "one-sided Mann-Whitney p =" in text and "rank-biserial" in text
     assert "**supported" in text or "**not supported" in text
     assert "![convergence on demo30](convergence_demo30.png)" in text
