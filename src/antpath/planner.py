@@ -69,6 +69,22 @@ def _cell(value: Any, what: str) -> Cell:
         raise InvalidParameter(f"{what} must be a (row, col) pair of integers, got {value!r}") from None
 
 
+def _planner(algorithm: Any, parameters: dict[str, Any], on_iteration: Any) -> tuple[str, ColonyConfig | None]:
+    """The planner's name and, for a colony, its configuration; every mismatch refused by name."""
+    if not isinstance(algorithm, str):
+        raise InvalidParameter(f"algorithm must be a name ({', '.join(algorithm_names())}), got {algorithm!r}")
+    name = algorithm.lower()
+    if name in EXACT_PLANNERS:
+        if on_iteration is not None:
+            raise InvalidParameter(f"{name} is exact: it has no iterations to report (on_iteration)")
+        if parameters:
+            raise InvalidParameter(f"{name} is exact and takes no colony parameters (got {', '.join(sorted(parameters))})")
+        return name, None
+    if name not in PRESETS:
+        raise InvalidParameter(f"unknown algorithm {algorithm!r}; choose one of {', '.join(algorithm_names())}")
+    return name, PRESETS[name].with_overrides(**parameters)
+
+
 def plan(
     grid: GridMap,
     start: Cell | None = None,
@@ -129,27 +145,11 @@ def plan(
     start = default_start if start is None else _cell(start, "start")
     goal = default_goal if goal is None else _cell(goal, "goal")
     grid.check_endpoints(start, goal)
-    if not isinstance(algorithm, str):
-        raise InvalidParameter(f"algorithm must be a name ({', '.join(algorithm_names())}), got {algorithm!r}")
     rule = dict(connectivity=connectivity, corner_cutting=corner_cutting)
-    name = algorithm.lower()
-    config = None
-    if name in EXACT_PLANNERS:
-        if on_iteration is not None:
-            raise InvalidParameter(f"{name} is exact: it has no iterations to report (on_iteration)")
-        if parameters:
-            raise InvalidParameter(
-                f"{name} is exact and takes no colony parameters (got {', '.join(sorted(parameters))})"
-            )
-    else:
-        presets = colony_presets()
-        if name not in presets:
-            raise InvalidParameter(
-                f"unknown algorithm {algorithm!r}; choose one of {', '.join(algorithm_names())}"
-            )
+    name, config = _planner(algorithm, parameters, on_iteration)
+    if config is not None:
         from .aco.colony import check_run_memory
 
-        config = presets[name].with_overrides(**parameters)
         check_run_memory(grid, config)  # before the truth: refuse what cannot run at all
     exact.check_memory(grid.n_cells)
     truth = exact.dijkstra(grid, start, goal, **rule)

@@ -432,6 +432,21 @@ def unique(specs: Iterable[RunSpec]) -> list[RunSpec]:
     return out
 
 
+def _prepare(path: Path, resume: bool, overwrite: bool) -> tuple[list[str] | None, set[str], int]:
+    """Make the CSV ready: (its header, the keys already done, bytes of a torn last line dropped)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists():
+        return None, set(), 0
+    if resume:
+        trimmed = trim_partial_line(path)
+        header, done_keys = _existing(path)
+        return header, done_keys, trimmed
+    if overwrite:
+        path.unlink()
+        return None, set(), 0
+    raise CampaignError(f"{path} already exists; resume it (--resume) or replace it (--overwrite)")
+
+
 def run_campaign(
     specs: Iterable[RunSpec],
     csv_path: str | os.PathLike,
@@ -479,18 +494,7 @@ def run_campaign(
         raise CampaignError(f"jobs must be >= 1, got {jobs}")
     if isinstance(scheduler, str):  # a Client object means dask is there
         _require_dask()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    header, done_keys, trimmed = None, set(), 0
-    if path.exists():
-        if resume:
-            trimmed = trim_partial_line(path)
-            header, done_keys = _existing(path)
-        elif overwrite:
-            path.unlink()
-        else:
-            raise CampaignError(
-                f"{path} already exists; resume it (--resume) or replace it (--overwrite)"
-            )
+    header, done_keys, trimmed = _prepare(path, resume, overwrite)
     todo = [s for s in specs if s.key not in done_keys]
     t0 = time.monotonic()
     bar = Progress(len(todo), enabled=progress)
