@@ -215,10 +215,14 @@ def _draw_plan(ax: Axes, grid: GridMap, result: CoverResult, frame: _Frame,
     if forbidden is not None and forbidden.any():
         handles.append(Patch(facecolor="#f1a1a1", edgecolor=FORBIDDEN, hatch="////", label="keepout (forbidden)"))
     missed = _missed(result, grid.shape)
+    if missed is not None and 0 < missed.sum() <= 500:
+        # a few missed cells are a pixel each: ring them so they can be found
+        x, y = frame.xy(np.argwhere(missed))
+        ax.scatter(x, y, s=30, facecolors="none", edgecolors=MISSED, linewidths=1.0, zorder=4)
     if missed is not None:
         handles.append(Patch(facecolor=OUT_OF_REACH, edgecolor="0.6", label="free, not sweepable"))
         sweepable = int(np.asarray(result.sweepable).sum())
-        share = f", {missed.sum() / sweepable:.1%}" if sweepable else ""
+        share = f", {missed.sum() / sweepable:.2%}" if sweepable else ""
         handles.append(Patch(facecolor=MISSED, label=f"missed sweepable ({int(missed.sum())} cells{share})"))
     if result.rooms is not None and np.asarray(result.rooms).max() > 0:
         handles.append(Patch(facecolor=ROOM_TINTS[0], edgecolor="0.6",
