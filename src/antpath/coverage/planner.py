@@ -116,6 +116,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     ((5, 5), 1, 1.0)
     """
     angles = _check(order, sweep_angle, speed_mps, turn_speed_radps)
+    warm = ensure_compiled()
     clock = _Clock()
     t_start = time.perf_counter()
     with clock("space"):
@@ -152,12 +153,42 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
         length_m=m.length_m, rotations_30=m.rotations_30, total_rotation_rad=m.total_rotation_rad,
         execution_s=m.execution_s, transit_m=transit * grid.resolution, order=plan.method_name,
         order_cost=plan.order_cost, yardstick_cost=plan.yardstick_cost if yardstick else None,
-        yardstick_method=plan.yardstick_method, seconds=total, compile_seconds=plan.compile_seconds,
+        yardstick_method=plan.yardstick_method, seconds=total, compile_seconds=plan.compile_seconds + warm,
         stage_seconds=stage, seed=seed, start=space.start, resolution=grid.resolution, origin=grid.origin,
         map_name=grid.name, parameters=params, counts=counts, history=plan.history, free=space.free,
         reachable=space.reachable, sweepable=space.sweepable, covered=m.covered, passes=m.passes,
         rooms=labels, cells=cell_labels, forbidden=space.forbidden,
     )
+
+
+_COMPILED = False
+
+
+def ensure_compiled() -> float:
+    """Compile (or load from numba's cache) the transit and evaluator kernels; seconds it took.
+
+    Returns 0 once done in this process, so ``compile_seconds`` counts it once.
+
+    Raises
+    ------
+    RuntimeError
+        Never (numba compiles fixed signatures).
+
+    Examples
+    --------
+    >>> ensure_compiled() >= 0.0
+    True
+    """
+    global _COMPILED
+    if _COMPILED:
+        return 0.0
+    t0 = time.perf_counter()
+    graph = MaskGraph(np.ones((2, 2), bool))
+    graph.distances([(0, 0)], [(1, 1)])
+    graph.path((0, 0), (1, 1))
+    evaluate(np.array([[0, 0], [1, 1]]), radius=1.0, sweepable=np.ones((2, 2), bool), free=np.ones((2, 2), bool))
+    _COMPILED = True
+    return time.perf_counter() - t0
 
 
 def _check(order, sweep_angle, speed, turn_speed) -> tuple[int, ...]:

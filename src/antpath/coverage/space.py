@@ -222,10 +222,9 @@ def _tool_width(grid: GridMap, radius: float, cells: float | None, metres: float
     value = cells if cells is not None else metres
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise InvalidParameter(f"tool width must be a number, got {value!r}")
-    value = float(value) if cells is not None else float(value) / grid.resolution
-    if not math.isfinite(value) or value <= 0:
-        raise InvalidParameter(f"tool width must be a positive number, got {value}")
-    return value
+    if not math.isfinite(float(value)) or float(value) <= 0:
+        raise InvalidParameter(f"tool width must be a positive number, got {float(value)}")
+    return float(value) if cells is not None else float(value) / grid.resolution
 
 
 def _both(grid: GridMap, cells: float) -> str:
