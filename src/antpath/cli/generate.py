@@ -52,6 +52,11 @@ examples:
 def parse_rooms(text: str) -> tuple[int, int]:
     """``"MIN,MAX"`` (or one number N for exactly N) -> ``(MIN, MAX)``.
 
+    Raises
+    ------
+    InvalidParameter
+        Not one or two whole numbers.
+
     Examples
     --------
     >>> from antpath.cli.generate import parse_rooms

@@ -509,7 +509,14 @@ def _ros_yaml(image: str, grid: GridMap, comment: str) -> str:
 
 
 def floorplan_paths(path: str | os.PathLike, keepout: bool) -> list[Path]:
-    """The files :func:`save_floorplan` writes for ``path``: YAML, PGM (and the keepout pair)."""
+    """The files :func:`save_floorplan` writes for ``path``: YAML, PGM (and the keepout pair).
+
+    Examples
+    --------
+    >>> from antpath.coverage.generate import floorplan_paths
+    >>> [p.name for p in floorplan_paths("maps/house.yaml", keepout=True)]
+    ['house.yaml', 'house.pgm', 'house_keepout.yaml', 'house_keepout.pgm']
+    """
     path = Path(path)
     out = [path, path.with_suffix(".pgm")]
     if keepout:

@@ -85,6 +85,15 @@ def check_output(paths: Path | os.PathLike | Iterable, kind: str, *, force: bool
         A path exists and antpath did not write it as ``kind`` (and ``force`` is False).
     InvalidParameter
         A path is a directory.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from antpath.coverage.outputs import check_output, mark
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = (folder / "plan.yaml").write_text(f"# {mark('poses')}\\nposes: []\\n")
+    >>> [p.name for p in check_output([folder / "plan.yaml", folder / "new.csv"], "poses")]
+    ['plan.yaml', 'new.csv']
     """
     if isinstance(paths, (str, os.PathLike)):
         paths = [paths]

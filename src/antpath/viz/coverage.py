@@ -435,6 +435,20 @@ def _animation_artists(ax: Axes, grid: GridMap, result: CoverResult, frame: _Fra
     return {"cleaned": cleaned, "lines": lines, "robot": robot}
 
 
+def _animation_canvas(grid: GridMap, result: CoverResult, frame: _Frame, unknown: np.ndarray | None,
+                      radius: float, dpi: int) -> tuple[FigureCanvasAgg, Axes, dict[str, Any]]:
+    aspect = frame.rows / max(frame.cols, 1)
+    height = float(np.clip(5.5 * aspect, 2.5, 7.0))
+    fig = Figure(figsize=(float(np.clip(height / aspect, 3.0, 7.5)), height + 0.6), layout="constrained", dpi=dpi)
+    canvas = FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    artists = _animation_artists(ax, grid, result, frame, unknown, radius)
+    ax.set_title(f"{result.map_name or 'map'}: driven 0.0 of 0.0 m, cleaned 0.0% of sweepable", fontsize=9)
+    canvas.draw()
+    fig.set_layout_engine("none")  # lay out once: constrained layout per frame doubles the time
+    return canvas, ax, artists
+
+
 def _without_missed(result: CoverResult) -> CoverResult:
     import dataclasses
 
@@ -511,15 +525,7 @@ def save_cover_animation(
     first = first_cleaned(result, grid.shape, radius)
     first[grid.blocked] = np.inf
     covered = _mask(result, "covered", grid.shape)
-    aspect = frame.rows / max(frame.cols, 1)
-    height = float(np.clip(5.5 * aspect, 2.5, 7.0))
-    fig = Figure(figsize=(float(np.clip(height / aspect, 3.0, 7.5)), height + 0.6), layout="constrained", dpi=dpi)
-    canvas = FigureCanvasAgg(fig)
-    ax = fig.add_subplot()
-    artists = _animation_artists(ax, grid, result, frame, unknown, radius)
-    ax.set_title(f"{result.map_name or 'map'}: driven 0.0 of 0.0 m, cleaned 0.0% of sweepable", fontsize=9)
-    canvas.draw()
-    fig.set_layout_engine("none")  # lay out once: constrained layout per frame doubles the time
+    canvas, ax, artists = _animation_canvas(grid, result, frame, unknown, radius, dpi)
     images = [_draw_frame(canvas, ax, artists, grid, result, frame, first, t, covered)
               for t in np.linspace(0, max(len(result.path) - 1, 0), int(frames))]
     try:
