@@ -213,11 +213,30 @@ def test_cli_bad_input_raises_typed_errors(tmp_path):
         args.run(args)
 
 
-def test_main_reports_one_line_when_wired(tmp_path, capsys):
+@pytest.mark.parametrize("argv, message", [
+    (["--out", "h.png"], "a ROS map is a .yaml"),
+    (["--out", "h.yaml", "--rooms", "5,2"], "rooms must satisfy"),
+    (["--out", "h.yaml", "--width-m", "1"], "width_m must lie between"),
+    (["--out", "h.yaml", "--seed", "-3"], "seed must be a non-negative"),
+])
+def test_main_reports_bad_input_in_one_line(tmp_path, capsys, monkeypatch, argv, message):
     from antpath import cli
 
-    if "generate" not in cli.SUBCOMMANDS:
-        pytest.skip("antpath generate is not wired into the main command yet")
-    code = cli.main(["generate", "floorplan", "--seed", "0", "--out", str(tmp_path / "h.png")])
-    err = capsys.readouterr().err
-    assert code == 2 and err.count("\n") == 1 and err.startswith("antpath: error: ")
+    # the lead wires the subcommand in; until then the test does
+    monkeypatch.setitem(cli.SUBCOMMANDS, "generate", add_parser)
+    argv = ["generate", "floorplan", "--seed", "0", *argv]
+    argv[argv.index("--out") + 1] = str(tmp_path / argv[argv.index("--out") + 1])
+    code = cli.main(argv)
+    captured = capsys.readouterr()
+    assert code == 2 and captured.out == ""
+    assert captured.err.count("\n") == 1 and captured.err.startswith("antpath: error: ")
+    assert message in captured.err
+    assert not list(tmp_path.iterdir())
+
+
+def test_main_without_a_kind_is_a_usage_error(capsys, monkeypatch):
+    from antpath import cli
+
+    monkeypatch.setitem(cli.SUBCOMMANDS, "generate", add_parser)
+    assert cli.main(["generate"]) == 2
+    assert "KIND" in capsys.readouterr().err
