@@ -488,6 +488,13 @@ def render(command: str, summaries: Sequence[CellSummary], axes: Sequence[Axis],
     return "\n".join(lines)
 
 
+def _command(maps: Sequence[str], algorithms: Sequence[str], axes: Sequence[Axis], seeds: int) -> str:
+    return "antpath sweep " + shlex.join(
+        ["--maps", ",".join(maps), "--algorithms", ",".join(algorithms),
+         *[w for a in axes for w in ("--param", f"{a.name}={','.join(str(v) for v in a.values)}")],
+         "--seeds", str(seeds)])
+
+
 def sweep(
     maps: Sequence[str],
     algorithms: Sequence[str],
@@ -562,10 +569,6 @@ def sweep(
     rows = [r for r in read_rows(csv_path) if r["key"] in keys]
     summaries = ordered(summarize(rows, [a.field for a in axes]), maps, algorithms, axes)
     written = write_figures(out, summaries, axes) if figures and len(axes) <= 2 else []
-    if command is None:
-        command = "antpath sweep " + shlex.join(
-            ["--maps", ",".join(maps), "--algorithms", ",".join(algorithms),
-             *[w for a in axes for w in ("--param", f"{a.name}={','.join(str(v) for v in a.values)}")],
-             "--seeds", str(seeds)])
+    command = command or _command(maps, algorithms, axes, seeds)
     report_path.write_text(render(command, summaries, axes, seed_list, written), encoding="utf-8")
     return SweepResult(out, report_path, csv_path, written, summaries, campaign, axes)

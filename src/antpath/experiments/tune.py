@@ -708,6 +708,38 @@ def headline(tests: Sequence[Verdict], preset: str, rows: Sequence[Mapping[str, 
             f"{t.result.p_value:.3g} (Holm {t.holm_p:.3g}), P(tuned lower) = {t.result.cles:.2f}.")
 
 
+def _best(study: Any, files: Mapping[str, Path], out: Path, preset: str, budget: int, ran: int, *, seed: int,
+          train: Sequence[Problem], test: Sequence[Problem]) -> TuneResult:
+    """The study's best trial as a result, its configuration written to ``tuned.toml``."""
+    best = study.best_trial
+    done = TuneResult(out, files["tune.md"], files["tuned.toml"], files["trials.csv"], files["study.journal"],
+                      with_budget(best.params, budget), float(best.value), best.number, ran, len(completed(study)))
+    write_toml(done.toml, preset, done.params, {
+        "objective": OBJECTIVE_TEXT, "budget": budget, "trials": done.trials_done, "seed": seed,
+        "best_trial": best.number, "train_objective": done.train_objective,
+        "train": ", ".join(p.label for p in train), "test": ", ".join(p.label for p in test)})
+    return done
+
+
+def _check(preset: str, **counts: int) -> None:
+    if preset not in PRESETS:
+        raise InvalidParameter(f"--preset: {preset} is not a colony preset; choose from {', '.join(PRESETS)}")
+    for name, value in counts.items():
+        if value < 1:
+            raise InvalidParameter(f"--{name.replace('_', '-')} must be >= 1, got {value}")
+    ant_choices(counts["budget"])  # the smallest colony must get an iteration
+
+
+def _evaluate(done: TuneResult, specs: Sequence[RunSpec], csv_path: Path, **options: Any) -> list[dict[str, str]]:
+    """Run the test specs, fill ``done``'s evaluation fields, return this evaluation's rows."""
+    done.evaluation_csv = csv_path
+    done.campaign = run_campaign(specs, csv_path, **options)
+    keys = set(done.campaign.keys)  # a resumed CSV may hold runs of another tuned configuration
+    rows = [r for r in read_rows(csv_path) if r["key"] in keys]
+    done.verdicts = verdicts(rows)
+    return rows
+
+
 def tune(
     train: Sequence[str] | None = None,
     test: Sequence[str] | None = None,
@@ -733,12 +765,9 @@ def tune(
 
     Parameters
     ----------
-    train, test : problem entries (see the module docstring); default :func:`default_entries`
-    preset : the colony preset tuned (its other fields stay as they are)
-    trials : complete trials the study should hold (a resumed study runs the rest)
-    train_seeds, test_seeds : seeds 0..N-1 per training / test problem
-    budget : ant walks per run (ants x iterations)
-    seed : the TPE sampler's seed
+    train, test : problem entries (module docstring); default :func:`default_entries`
+    preset, trials : the preset tuned; complete trials the study should hold (resumed: the rest)
+    train_seeds, test_seeds, budget, seed : seeds 0..N-1 per problem; walks per run; TPE's seed
     out : output folder (``study.journal``, ``trials.csv``, ``tuned.toml``, ``evaluation.csv``, ``tune.md``)
     jobs : worker processes for the trial runs and the evaluation
     scheduler : a dask scheduler for the evaluation runs (see ``run_campaign``)
@@ -768,13 +797,7 @@ def tune(
     OutputExists
         ``out`` is a file, or holds a file of those names that antpath did not write.
     """
-    if preset not in PRESETS:
-        raise InvalidParameter(f"--preset: {preset} is not a colony preset; choose from {', '.join(PRESETS)}")
-    for name, value, low in (("trials", trials, 1), ("train-seeds", train_seeds, 1), ("test-seeds", test_seeds, 1),
-                             ("budget", budget, 1), ("jobs", jobs, 1)):
-        if value < low:
-            raise InvalidParameter(f"--{name} must be >= {low}, got {value}")
-    ant_choices(budget)  # the smallest colony must get an iteration
+    _check(preset, trials=trials, train_seeds=train_seeds, test_seeds=test_seeds, budget=budget, jobs=jobs)
     out = output_folder(out)
     files = _prepare(out, resume, overwrite)
     default_train, default_test = default_entries()
@@ -783,26 +806,15 @@ def tune(
     seeds = list(range(train_seeds))
     ran = run_trials(study, train_p, preset=preset, trials=trials, seeds=seeds, budget=budget,
                      trials_csv=files["trials.csv"], jobs=jobs, progress=progress, record=record)
-    best = study.best_trial
-    params = with_budget(best.params, budget)
-    done = TuneResult(out, files["tune.md"], files["tuned.toml"], files["trials.csv"], files["study.journal"],
-                      params, float(best.value), best.number, ran, len(completed(study)))
-    write_toml(done.toml, preset, params, {
-        "objective": OBJECTIVE_TEXT, "budget": budget, "trials": done.trials_done, "seed": seed,
-        "best_trial": best.number, "train_objective": done.train_objective,
-        "train": ", ".join(p.label for p in train_p), "test": ", ".join(p.label for p in test_p)})
-    rows: list[dict[str, str]] = []
+    done = _best(study, files, out, preset, budget, ran, seed=seed, train=train_p, test=test_p)
+    params = done.params
     test_seed_list = list(range(test_seeds))
+    rows: list[dict[str, str]] = []
     if evaluate:
         specs = evaluation_specs(test_p, preset, params, test_seed_list, presets)
-        done.evaluation_csv = files["evaluation.csv"]
-        done.campaign = run_campaign(specs, done.evaluation_csv, jobs=jobs, scheduler=scheduler, resume=resume,
-                                     overwrite=overwrite, progress=progress)
-        keys = set(done.campaign.keys)
-        rows = [r for r in read_rows(done.evaluation_csv) if r["key"] in keys]
-        done.verdicts = verdicts(rows)
-    if command is None:
-        command = "antpath tune " + shlex.join(["--preset", preset, "--trials", str(trials), "--seed", str(seed)])
+        rows = _evaluate(done, specs, files["evaluation.csv"], jobs=jobs, scheduler=scheduler, resume=resume,
+                         overwrite=overwrite, progress=progress)
+    command = command or "antpath tune " + shlex.join(["--preset", preset, "--trials", str(trials), "--seed", str(seed)])
     done.report.write_text(render(command=command, preset=preset, train=train_p, test=test_p, done=done,
                                   budget=budget, train_seeds=seeds, test_seeds=test_seed_list, rows=rows),
                            encoding="utf-8")
