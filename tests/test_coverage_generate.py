@@ -6,6 +6,8 @@ import argparse
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy import ndimage
 
 import antpath
@@ -240,3 +242,17 @@ def test_main_without_a_kind_is_a_usage_error(capsys, monkeypatch):
     monkeypatch.setitem(cli.SUBCOMMANDS, "generate", add_parser)
     assert cli.main(["generate"]) == 2
     assert "KIND" in capsys.readouterr().err
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**31), width=st.floats(4.0, 12.0), height=st.floats(4.0, 9.0),
+       resolution=st.sampled_from([0.05, 0.1]), keepout=st.booleans())
+def test_property_every_room_reachable_on_any_plan(seed, width, height, resolution, keepout):
+    plan = generate_floorplan(seed, width_m=width, height_m=height, resolution=resolution,
+                              rooms=(1, 6), keepout=keepout)
+    blocked = plan.grid.blocked | (plan.keepout if keepout else False)
+    admissible = _admissible(blocked, 0.3 / resolution)
+    labels, n = ndimage.label(admissible)
+    assert n == 1
+    assert set(np.unique(plan.rooms[admissible])) >= set(range(1, plan.n_rooms + 1))
+    assert plan.grid.shape == (round(height / resolution), round(width / resolution))
