@@ -105,6 +105,11 @@ def test_resume_continues_the_study(tmp_path):
     more = tune(TRAIN, TEST, out=tmp_path, evaluate=False, resume=True, **TINY)
     assert (more.trials_run, more.trials_done) == (1, 3)
     assert sorted({int(r["trial"]) for r in read_rows(tmp_path / "trials.csv")}) == [0, 1, 2]
+    # the resumed sampler does not redraw the study's first configuration
+    from antpath.experiments.tune import open_study
+
+    trials = open_study(tmp_path / "study.journal", 0, resume=True).trials
+    assert trials[2].params != trials[0].params
 
 
 def test_objective_terms():

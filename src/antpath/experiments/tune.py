@@ -385,8 +385,13 @@ def open_study(path: Path, seed: int, resume: bool) -> Any:
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     storage = JournalStorage(JournalFileBackend(str(path)))
     sampler = optuna.samplers.TPESampler(seed=seed)
-    return optuna.create_study(study_name=STUDY_NAME, storage=storage, sampler=sampler, direction="minimize",
-                               load_if_exists=resume)
+    study = optuna.create_study(study_name=STUDY_NAME, storage=storage, sampler=sampler, direction="minimize",
+                                load_if_exists=resume)
+    if study.trials:
+        # a resumed study needs a fresh random stream, or it would redraw its first trials;
+        # seeded by the history's length, so a resume is as reproducible as a fresh start
+        study.sampler = optuna.samplers.TPESampler(seed=seed + len(study.trials))
+    return study
 
 
 def completed(study: Any) -> list[Any]:
