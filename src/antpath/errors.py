@@ -109,3 +109,11 @@ class KeepoutMismatch(AntpathError, ValueError):
 
 class RoomLabelsMismatch(AntpathError, ValueError):
     """A room labels image or array whose shape differs from the map's."""
+
+
+class CampaignLocked(CampaignError):
+    """Another process holds the campaign's output folder (its lock file names the PID)."""
+
+
+class AntpathWarning(UserWarning):
+    """An option that has no effect here, or a value antpath changed (the CLI prints one line)."""

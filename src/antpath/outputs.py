@@ -1,0 +1,181 @@
+"""Where antpath writes: never over an input, never over a file antpath did not write.
+
+Every command that writes a file (``plan --plot/--animate``, :func:`antpath.save_map`,
+the campaign folders of ``reproduce``, ``bench``, ``sweep`` and ``tune``) checks its
+targets here before any work starts:
+
+- a target that resolves to an input of the run (the map, the image a ROS YAML names,
+  the ``--config`` file) is refused, even with ``force``;
+- an existing target that antpath did not write is refused unless ``force`` (``--force``).
+
+**How antpath output is recognised** (by content, not by name): a file is antpath's when
+its first or last 64 KiB hold the mark ``antpath`` (:data:`MARK`), or when it is a
+campaign CSV (its first line starts with ``key,``). Every figure antpath draws carries
+the mark in its metadata (PNG text chunk ``Software``, PDF/SVG ``Creator``, a GIF
+comment), every report names the ``antpath`` command that wrote it, and the campaign
+lock file holds it. Map files carry no mark (the formats have no room for one in
+general), so :func:`antpath.save_map` replaces an existing file only with ``force``.
+
+An output *folder* (``--out``) must be a folder, or creatable, and writable; a path
+that is a file, lies under a file or cannot be written (``/proc/x``, ``/sys/kernel``) is
+refused with one line before any run (:func:`check_output_folder`).
+
+Examples
+--------
+>>> import tempfile, pathlib
+>>> from antpath.outputs import check_output
+>>> from antpath.errors import OutputExists
+>>> folder = pathlib.Path(tempfile.mkdtemp())
+>>> (folder / "map.png").write_bytes(b"\\x89PNG not antpath's") and None
+>>> try:
+...     check_output(folder / "map.png", "--plot")
+... except OutputExists as exc:
+...     print("--force" in str(exc))
+True
+>>> check_output(folder / "new.png", "--plot").name
+'new.png'
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Iterable
+from pathlib import Path
+
+from .errors import InvalidParameter, OutputExists, OutputWriteError
+
+#: the bytes that mark a file as antpath's output (figures' metadata, reports, lock files)
+MARK = "antpath"
+#: bytes read from each end of a file when looking for the mark
+_PEEK = 65536
+#: how a campaign CSV begins (its first column is the run key)
+CSV_PREFIX = b"key,"
+
+PathLike = str | os.PathLike
+
+
+def written_by_antpath(path: PathLike) -> bool:
+    """True when ``path`` is a file antpath wrote (see the module docstring for the rule).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "runs.csv"
+    >>> _ = p.write_text("key,map\\n")
+    >>> written_by_antpath(p), written_by_antpath(p.with_name("absent.csv"))
+    (True, False)
+    """
+    path = Path(path)
+    try:
+        with path.open("rb") as stream:
+            head = stream.read(_PEEK)
+            size = os.fstat(stream.fileno()).st_size
+            tail = b""
+            if size > 2 * _PEEK:
+                stream.seek(size - _PEEK)
+                tail = stream.read(_PEEK)
+    except OSError:
+        return False
+    token = MARK.encode()
+    return head.startswith(CSV_PREFIX) or token in head or token in tail
+
+
+def same_file(a: PathLike, b: PathLike) -> bool:
+    """True when ``a`` and ``b`` name the same file (hard links and symlinks included)."""
+    try:
+        return os.path.samefile(a, b)
+    except (OSError, ValueError):
+        try:
+            return Path(a).resolve() == Path(b).resolve()
+        except (OSError, RuntimeError, ValueError):
+            return False
+
+
+def check_output(
+    path: PathLike, option: str, *, inputs: Iterable[PathLike] = (), force: bool = False
+) -> Path:
+    """Check that ``path`` may be written; return it as a Path.
+
+    Parameters
+    ----------
+    path : path
+        The file about to be written.
+    option : str
+        How the user named it (``"--plot"``, ``"save_map"``), for the message.
+    inputs : paths
+        The run's input files; a target that is one of them is always refused.
+    force : bool
+        Replace an existing file antpath did not write.
+
+    Returns
+    -------
+    Path
+
+    Raises
+    ------
+    OutputExists
+        ``path`` is an input, or exists and antpath did not write it (without ``force``).
+    InvalidParameter
+        ``path`` is a directory.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> m = pathlib.Path(tempfile.mkdtemp()) / "m.txt"
+    >>> _ = m.write_text("0 0\\n")
+    >>> check_output(m, "--plot", inputs=[m], force=True)
+    Traceback (most recent call last):
+    ...
+    antpath.errors.OutputExists: --plot ... is an input of this run (...); antpath never overwrites its inputs, choose another file name
+    """
+    target = Path(path)
+    for source in inputs:
+        if source is not None and same_file(target, source):
+            raise OutputExists(
+                f"{option} {target} is an input of this run ({source}); antpath never overwrites its inputs, "
+                "choose another file name"
+            )
+    if target.is_dir():
+        raise InvalidParameter(f"{option} {target} is a directory; give a file name to write")
+    if target.exists() and not force and not written_by_antpath(target):
+        raise OutputExists(
+            f"{option} {target} exists and antpath did not write it; choose another file name, "
+            "or pass --force (force=True) to replace it"
+        )
+    return target
+
+
+def check_output_folder(path: PathLike, option: str = "--out") -> Path:
+    """Create the output folder if needed and check that files can be written in it.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "notes.txt"
+    >>> _ = f.write_text("mine")
+    >>> check_output_folder(f / "sub")
+    Traceback (most recent call last):
+    ...
+    antpath.errors.OutputWriteError: --out .../notes.txt/sub lies under .../notes.txt, which is a file; name a folder for the outputs
+
+    Raises
+    ------
+    OutputWriteError
+        The path is a file, lies under a file, or the folder cannot be created or written.
+    """
+    folder = Path(path)
+    for parent in [folder, *folder.parents]:
+        if parent.exists() and not parent.is_dir():
+            where = "is a file" if parent == folder else f"lies under {parent}, which is a file"
+            raise OutputWriteError(f"{option} {folder} {where}; name a folder for the outputs")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        # the one sure test of writability (root, read-only mounts, /proc and /sys)
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".antpath-probe-"):
+            pass
+    except OSError as exc:
+        raise OutputWriteError(
+            f"{option} {folder} cannot be written ({exc.strerror or exc}); choose a folder you can write to"
+        ) from None
+    return folder
