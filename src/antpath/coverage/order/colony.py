@@ -147,8 +147,20 @@ def tau_bounds(q: float, best_length: float, p_best: float, k: int, n_nodes: int
     return tau_max * (1.0 - root) / ((avg - 1.0) * root), tau_max
 
 
-class _Run:
-    """One colony run's buffers (allocated once) and its per-iteration steps."""
+class ColonyRun:
+    """One colony run's state and buffers (allocated once) and its two per-iteration steps.
+
+    :func:`solve_aco` calls ``best = run.construct()`` then ``run.update(n, best)`` for
+    n = 1..iterations; the tests drive the steps themselves to watch the pheromone ``tau``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath.coverage.order.instance import GTSPInstance
+    >>> run = ColonyRun(GTSPInstance(cost=np.ones((3, 3)), cluster=np.arange(3)), make_params(ants=2), seed=1)
+    >>> round(run.update(1, run.construct()), 3), run.best_length
+    (0.2, 3.0)
+    """
 
     def __init__(self, instance: GTSPInstance, p: ColonyParams, seed: int):
         self.instance, self.p = instance, p
@@ -234,7 +246,7 @@ def solve_aco(instance: GTSPInstance, seed: int | None = None, **params) -> Orde
         seed = int(np.random.SeedSequence().entropy % (2**63))
     compile_seconds = ensure_compiled()
     t0 = time.perf_counter()
-    run = _Run(instance, p, seed)
+    run = ColonyRun(instance, p, seed)
     history = []
     for n in range(1, p.iterations + 1):
         best = run.construct()
@@ -260,7 +272,7 @@ def ensure_compiled() -> float:
     inst = GTSPInstance(cost=np.ones((3, 3)), cluster=np.array([0, 1, 2]))
     for alpha, q0 in ((1.0, 0.0), (2.0, 0.5)):
         p = make_params(ants=2, iterations=2, alpha=alpha, q0=q0)
-        run = _Run(inst, p, 1)
+        run = ColonyRun(inst, p, 1)
         run.update(1, run.construct())
         run.p = make_params(ants=2, iterations=2, high_quality=False)
         run.update(2, run.construct())

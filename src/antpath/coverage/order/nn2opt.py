@@ -13,8 +13,9 @@ moves until none improves the tour:
   the best choice for that order, which includes "pick the best node of each position given
   its neighbours".
 
-Each move is the best of its kind over the whole tour (best improvement), applied only when
-it saves more than ``EPS`` metres, so the search ends and is deterministic. The numba
+2-opt and or-opt sweep the tour and apply each improving move as soon as they find it
+(first improvement); a move counts only when it saves more than ``EPS`` metres, so the
+search ends, and the sweep order is fixed, so it is deterministic. The numba
 kernels here are shared by the colony, which polishes its iteration-best ant with them.
 
 Examples
@@ -101,41 +102,55 @@ def _prefix(cost, tour, k, fwd, bwd):
 
 @njit(cache=True)
 def two_opt_pass(cost, tour, k, fwd, bwd):
-    """Apply the best asymmetric 2-opt reversal of positions i..j (1 <= i < j < k); return the saving."""
+    """One sweep of asymmetric 2-opt: every improving reversal of positions i..j (1 <= i < j < k)
+    is applied as soon as it is found (first improvement); return the total saving."""
     _prefix(cost, tour, k, fwd, bwd)
-    best = EPS
-    bi = -1
-    bj = -1
+    total = 0.0
     for i in range(1, k - 1):
-        a = tour[i - 1]
-        b = tour[i]
-        for j in range(i + 1, k):
+        j = i + 1
+        while j < k:
+            a = tour[i - 1]
+            b = tour[i]
             c = tour[j]
             d = tour[(j + 1) % k]
             old = cost[a, b] + (fwd[j] - fwd[i]) + cost[c, d]
             new = cost[a, c] + (bwd[j] - bwd[i]) + cost[b, d]
-            if old - new > best:
-                best = old - new
-                bi = i
-                bj = j
-    if bi < 0:
-        return 0.0
-    while bi < bj:
-        t = tour[bi]
-        tour[bi] = tour[bj]
-        tour[bj] = t
-        bi += 1
-        bj -= 1
-    return best
+            if old - new > EPS:
+                total += old - new
+                lo = i
+                hi = j
+                while lo < hi:
+                    t = tour[lo]
+                    tour[lo] = tour[hi]
+                    tour[hi] = t
+                    lo += 1
+                    hi -= 1
+                _prefix(cost, tour, k, fwd, bwd)
+            j += 1
+    return total
+
+
+@njit(cache=True)
+def _move_run(tour, k, s, length, x, tmp):
+    """Move the run tour[s:s+length] to just after position x (outside the run), in place."""
+    q = 0
+    for p in range(k):
+        if s <= p < s + length:
+            continue
+        tmp[q] = tour[p]
+        q += 1
+        if p == x:
+            for r in range(s, s + length):
+                tmp[q] = tour[r]
+                q += 1
+    tour[:k] = tmp[:k]
 
 
 @njit(cache=True)
 def or_opt_pass(cost, tour, k, tmp):
-    """Apply the best move of a run of 1..OR_OPT_MAX clusters to another place; return the saving."""
-    best = EPS
-    bs = -1
-    bl = 0
-    bx = -1
+    """One sweep of or-opt: a run of 1..OR_OPT_MAX clusters moved elsewhere, orientation kept,
+    each improving move applied when found (first improvement); return the total saving."""
+    total = 0.0
     for length in range(1, OR_OPT_MAX + 1):
         for s in range(1, k - length + 1):
             h = tour[s]
@@ -149,25 +164,11 @@ def or_opt_pass(cost, tour, k, tmp):
                 u = tour[x]
                 v = tour[(x + 1) % k]
                 gain = removed - (cost[u, h] + cost[t, v] - cost[u, v])
-                if gain > best:
-                    best = gain
-                    bs = s
-                    bl = length
-                    bx = x
-    if bs < 0:
-        return 0.0
-    q = 0
-    for p in range(k):
-        if bs <= p < bs + bl:
-            continue
-        tmp[q] = tour[p]
-        q += 1
-        if p == bx:
-            for r in range(bs, bs + bl):
-                tmp[q] = tour[r]
-                q += 1
-    tour[:k] = tmp[:k]
-    return best
+                if gain > EPS:
+                    total += gain
+                    _move_run(tour, k, s, length, x, tmp)
+                    break
+    return total
 
 
 @njit(cache=True)

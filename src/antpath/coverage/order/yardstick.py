@@ -40,7 +40,7 @@ SCALE = 1000
 #: integer cost that stands for an impossible (infinite) transit
 UNREACHABLE = 10**12
 #: guided local search stops after this many solutions ...
-SOLUTION_LIMIT = 20000
+SOLUTION_LIMIT = 500
 #: ... or this many seconds, whichever comes first
 TIME_LIMIT_S = 10.0
 
@@ -87,14 +87,10 @@ def ortools_tour(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT,
     from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
     n = instance.n_nodes
-    costs = integer_costs(instance.cost).tolist()
     manager = pywrapcp.RoutingIndexManager(n, 1, 0)
     routing = pywrapcp.RoutingModel(manager)
-
-    def transit(i: int, j: int) -> int:
-        return costs[manager.IndexToNode(i)][manager.IndexToNode(j)]
-
-    routing.SetArcCostEvaluatorOfAllVehicles(routing.RegisterTransitCallback(transit))
+    # a matrix, not a Python callback: the search never calls back into Python
+    routing.SetArcCostEvaluatorOfAllVehicles(routing.RegisterTransitMatrix(integer_costs(instance.cost).tolist()))
     for members in instance.members[1:]:
         # no penalty: exactly one node of the cluster is visited
         routing.AddDisjunction([manager.NodeToIndex(int(m)) for m in members])
