@@ -45,6 +45,7 @@ from ..grid import Cell, GridMap
 from ..io import load_map
 from ..planner import algorithm_names, colony_presets, plan
 from ..result import PlanResult
+from . import cover, generate
 from .bench import add_bench_parser
 from .colony_options import add_colony_arguments, colony_parameters
 from .reproduce import add_reproduce_parser
@@ -317,9 +318,11 @@ def run_plan(args: argparse.Namespace) -> int:
     return EXIT_NO_PATH
 
 
-#: subcommand name -> function adding its sub-parser (later: reproduce, bench)
+#: subcommand name -> function adding its sub-parser
 SUBCOMMANDS: dict[str, Callable[[Any], None]] = {
     "plan": add_plan_parser,
+    "cover": cover.add_parser,
+    "generate": generate.add_parser,
     "reproduce": add_reproduce_parser,
     "bench": add_bench_parser,
     "sweep": add_sweep_parser,
