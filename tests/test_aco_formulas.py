@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from antpath.aco import reference
+from antpath.aco import kernel, reference
 from antpath.aco.colony import seed_state
 from antpath.aco.heuristic import (
     GOAL_DISTANCE_FLOOR,
@@ -94,14 +94,29 @@ def test_basic_heuristics():
 
 # -- formula 1: one step's transition probabilities -----------------------------------
 def empirical_step(moves, weight, cell, visited, q0, draws=20000, seed=3):
-    """Kernel's choice frequencies for one step from ``cell`` (one-step walks, fresh ants)."""
-    rng = seed_state(seed)
-    counts = np.zeros(8)
-    for _ in range(draws):
-        twin = reference.XorShift64Star(int(rng[0]))
-        counts[reference.ant_step(moves, lambda c, d: weight[c][d], cell, visited, twin, q0)] += 1
-        rng[0] = np.uint64(twin.state)
-    return counts / draws
+    """The compiled kernel's choice frequencies for one step from ``cell``: ``draws`` one-step walks.
+
+    ``weight[c][d]`` is tau**alpha * eta**beta of each edge (given as tau, with eta**beta = 1);
+    the cells in ``visited`` are taboo (their moves taken out of the table, as the kernel's
+    taboo list would). Each ant stops after one move (``max_steps = 1``).
+    """
+    table = np.array(moves, dtype=np.int32)
+    for d in range(8):
+        if table[cell, d] in visited and table[cell, d] != cell:
+            table[cell, d] = -1
+    tau = np.array(weight, dtype=float)
+    n_cells = table.shape[0]
+    out = kernel.WalkBuffers(
+        np.zeros((draws, 2), np.int32), np.zeros((draws, 2), np.int8), np.zeros(draws, np.int64),
+        np.zeros(draws, np.int64), np.zeros(draws, np.int64), np.zeros(draws, np.int8), np.zeros(draws, np.int64),
+        np.zeros(n_cells, np.int64),
+    )
+    lazy = kernel.LazyTau(tau, np.zeros(n_cells, np.int64), np.array([[1.0, -math.inf, math.inf]]), 0)
+    rule = kernel.WalkRule(1.0, float(q0), False, 0.0, 0.0, 1)
+    kernel.construct_walks(kernel.WalkMap(table, np.ones_like(tau)), lazy, rule, cell, -1, draws, seed_state(seed),
+                           out, 0)
+    assert (out.length == 2).all(), "every ant takes exactly one step"
+    return np.bincount(out.moves[:, 0], minlength=8) / draws
 
 
 def formula_1_by_hand(weight, cell, allowed):

@@ -94,13 +94,7 @@ def test_history_records_every_iteration():
     assert r.compile_seconds >= 0 and r.seconds > 0
 
 
-def test_deadlocked_ants_are_counted_and_dropped():
-    # a dead-end pocket right beside the start: many ants wander in and get stuck
-    grid, _, _ = pocket_map()
-    r = antpath.plan(grid, (3, 2), (3, 6), algorithm="aco", seed=0, ants=30, iterations=5, beta=0.0)
-    assert sum(r.history["deadlocked"]) > 0
-    assert all(a + d == 30 for a, d in zip(r.history["arrived"], r.history["deadlocked"]))
-    assert r.found and validate_path(grid, r.path, (3, 2), (3, 6)) is None
+# deadlocked ants counted and left out of the update: tests/test_aco_rules.py
 
 
 def test_walk_bound_stops_long_walks():
@@ -122,14 +116,7 @@ def test_bad_parameters_raise_invalid_parameter(bad):
         antpath.plan(grid, algorithm="tiaco", seed=0, **bad)
 
 
-def test_tiaco_ablation_switches_change_one_rule_each():
-    from antpath.aco.presets import TIACO_IMPROVEMENTS
-
-    base = PRESETS["tiaco"]
-    for name, change in TIACO_IMPROVEMENTS.items():
-        off = base.with_overrides(**change)
-        differing = {k for k, v in off.to_dict().items() if base.to_dict()[k] != v}
-        assert differing == set(change), name
+# the ablation switches, each turning off one rule as a run shows it: tests/test_aco_rules.py
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])

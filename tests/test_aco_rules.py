@@ -1,0 +1,227 @@
+"""The colony's rules as a run shows them: rho over the iterations, formula 9's triggers, deposit sets.
+
+Each test watches a whole run (its history and, through ``on_iteration``, the pheromone
+after every update) or one update's effect on the pheromone, and checks it against the
+paper's rule written out here, not against the implementation's own helpers.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import antpath
+from antpath.aco import reference
+from antpath.aco.heuristic import edge_heuristic
+from antpath.aco.pheromone import Pheromone
+from antpath.aco.presets import PRESETS, TIACO_IMPROVEMENTS
+from antpath.aco.rules import BestWalk, HighQualityDeposit, Walks
+from antpath.grid import GridMap, move_between
+from antpath.metrics import path_length
+
+
+def stagnation_and_worse(history: dict) -> tuple[list[int], list[bool]]:
+    """Per iteration: iterations since the best so far last improved, and "iteration best worse than it"."""
+    stagnant, worse, count, before = [], [], 0, math.inf
+    for best, so_far, arrived in zip(history["best"], history["best_so_far"], history["arrived"]):
+        count = 0 if so_far < before else count + 1
+        stagnant.append(count)
+        worse.append(arrived > 0 and best > so_far)
+        before = so_far
+    return stagnant, worse
+
+
+def formula_6_schedule(history: dict, rho0, n_ta, n_tb, n_max, stagnation_a, stagnation_b) -> list[float]:
+    """rho per iteration by formula 6 and its triggers (NOTES 3.2), read off the run's own lengths."""
+    stagnant, worse = stagnation_and_worse(history)
+    rho, out = rho0, []
+    for n in range(1, len(stagnant) + 1):
+        s, w = stagnant[n - 1], worse[n - 1]
+        if n <= n_ta:
+            rho = rho0
+        elif n <= n_tb:
+            if s >= stagnation_a:
+                rho = rho0**n
+        elif s >= stagnation_b or w:
+            rho = rho0 ** ((n_max - n + 1) / n_max)
+        out.append(rho)
+    return out
+
+
+SCHEDULE = dict(n_ta=3, n_tb=10, iterations=20, stagnation_a=2, stagnation_b=3)
+
+
+@pytest.mark.parametrize("seed", [3, 11])
+def test_rho_over_a_run_follows_formula_6_and_its_triggers(seed):
+    grid = antpath.load_map("demo20")
+    r = antpath.plan(grid, algorithm="tiaco", seed=seed, ants=8, **SCHEDULE)
+    stagnant, worse = stagnation_and_worse(r.history)
+    n_ta, n_tb = SCHEDULE["n_ta"], SCHEDULE["n_tb"]
+    # the run must exercise every trigger: a reset of the stagnation count in stage 2 or 3,
+    # a stage-3 iteration that only "worse" triggers, and one that neither triggers
+    assert any(stagnant[n - 1] == 0 for n in range(n_ta + 2, SCHEDULE["iterations"] + 1))
+    assert any(worse[n - 1] and stagnant[n - 1] < 3 for n in range(n_tb + 1, 21))
+    assert any(stagnant[n - 1] < 2 for n in range(n_ta + 1, n_tb + 1))
+    expected = formula_6_schedule(r.history, 0.6, n_ta, n_tb, SCHEDULE["iterations"], 2, 3)
+    assert r.history["rho"] == pytest.approx(expected, rel=1e-12)
+
+
+def test_fixed_evaporation_keeps_rho0_over_the_run():
+    r = antpath.plan(antpath.load_map("demo20"), algorithm="tiaco", seed=3, ants=8, evaporation="fixed", rho=0.3,
+                     **SCHEDULE)
+    assert r.history["rho"] == [0.3] * SCHEDULE["iterations"]
+
+
+def watch(grid, start, goal, preset, **kwargs):
+    """A run and the pheromone before (tau_0) and after every iteration's update."""
+    snapshots, rhos = [], []
+
+    def record(view):
+        snapshots.append(view.pheromone.copy())
+        rhos.append(view.rho)
+
+    r = antpath.plan(grid, start, goal, algorithm=preset, on_iteration=record, **kwargs)
+    tau0 = np.full_like(snapshots[0], r.parameters["initial_pheromone"])
+    return r, [tau0, *snapshots], rhos
+
+
+def weakened_iterations(snapshots, rhos) -> list[bool]:
+    """Per iteration: did some edge end below (1 - rho) tau, i.e. get a negative deposit (formula 9)?
+
+    Without weakening every deposit is >= 0, so each edge holds at least (1 - rho) times
+    what it held (the floor only raises it).
+    """
+    return [bool((after < (1.0 - rho) * before).any()) for before, after, rho in zip(snapshots, snapshots[1:], rhos)]
+
+
+@pytest.mark.parametrize("weaken_after", [0, 5])
+def test_formula_9_applies_after_weaken_after_or_on_a_worse_iteration(weaken_after):
+    grid = antpath.load_map("demo20")
+    # 10 iterations: the walks still differ in length, so some walk is longer than the mean
+    r, snapshots, rhos = watch(grid, None, None, "tiaco", seed=5, ants=12, iterations=10, n_ta=2, n_tb=8,
+                               weaken_after=weaken_after)
+    after = weaken_after or 8  # 0 means n_tb
+    _, worse = stagnation_and_worse(r.history)
+    expected = [n > after or worse[n - 1] for n in range(1, 11)]
+    # the run holds every case: early and worse, early and not worse, late and not worse
+    assert any(worse[n - 1] for n in range(1, after + 1))
+    assert any(not worse[n - 1] for n in range(1, after + 1))
+    assert any(not worse[n - 1] for n in range(after + 1, 11))
+    assert weakened_iterations(snapshots, rhos) == expected
+
+
+def test_without_weakening_no_edge_ever_loses_more_than_evaporation():
+    r, snapshots, rhos = watch(antpath.load_map("demo20"), None, None, "tiaco", seed=4, ants=12, iterations=14,
+                               n_ta=2, n_tb=8, weakening=False)
+    assert any(stagnation_and_worse(r.history)[1])
+    assert not any(weakened_iterations(snapshots, rhos))
+
+
+# -- one update: formula 9's trigger "the iteration's best is worse than the best so far" --
+def three_walks():
+    """Three arrived walks on disjoint edges of a 12-cell strip: lengths 3, 5, 4 (mean 4, only the 5 is longer)."""
+    cells = np.array([[0, 1, 2, 3, 0, 0], [4, 5, 6, 7, 8, 9], [10, 11, 0, 0, 0, 0]], np.int32)
+    moves = np.array([[2, 2, 2, 0, 0, 0], [2, 2, 2, 2, 2, 0], [2, 0, 0, 0, 0, 0]], np.int8)
+    steps = np.array([4, 6, 2], np.int64)
+    lengths = np.array([3.0, 5.0, 4.0])
+    walks = Walks(cells, moves, steps, lengths, np.arange(3))
+    paths = [(cells[k, : steps[k]].tolist(), moves[k, : steps[k] - 1].tolist()) for k in range(3)]
+    return walks, paths, lengths.tolist()
+
+
+@pytest.mark.parametrize("n, worse, weakening, weakened", [
+    (3, False, True, False),  # early and not worse: formula 8 only
+    (3, True, True, True),  # early but worse: formula 9
+    (61, False, True, True),  # after weaken_after: formula 9
+    (61, True, False, False),  # weakening switched off: never
+])
+def test_one_high_quality_update_weakens_exactly_when_triggered(n, worse, weakening, weakened):
+    walks, paths, lengths = three_walks()
+    best = BestWalk(walks.cells[0, :4].copy(), walks.moves[0, :4].copy(), 4, 3.0)
+    tau = Pheromone.from_array(np.full((12, 8), 2.0), 1)
+    HighQualityDeposit(10.0, 0.7, weakening=weakening, weaken_after=60, floor=1e-6).update(
+        tau, walks, best, 0.4, n, worse)
+    got = tau.current()
+    before = {(i, d): 2.0 for i in range(12) for d in range(8)}
+    expected = reference.high_quality_update(before, paths, lengths, 0.4, 10.0, 0.7, weakened, paths[0], 3.0, 1e-6)
+    assert max(abs(got[e] - t) for e, t in expected.items()) < 1e-12
+    long_walk_edges = reference.edges(*paths[1])
+    assert all((got[e] < 0.6 * 2.0) == weakened for e in long_walk_edges)
+
+
+# -- deadlocked ants: counted, and left out of the update --------------------------------
+def stub_corridor() -> GridMap:
+    """A corridor (1, 0) -> (1, 6) with a one-cell-wide dead-end stub (2, 3), (3, 3) off its middle.
+
+    An ant that turns into the stub cannot come back (its entrance is taboo): it deadlocks
+    at (3, 3). Only deadlocked ants ever walk the stub's two edges.
+    """
+    blocked = np.ones((5, 7), dtype=bool)
+    blocked[1, :] = False
+    blocked[2:4, 3] = False
+    return GridMap(blocked)
+
+
+@pytest.mark.parametrize("preset", ["aco", "tiaco", "mmas"])
+def test_deadlocked_ants_are_counted_and_left_out_of_the_update(preset):
+    grid = stub_corridor()
+    r, snapshots, _ = watch(grid, (1, 0), (1, 6), preset, seed=0, ants=20, iterations=5, beta=0.0)
+    assert all(a + d == 20 for a, d in zip(r.history["arrived"], r.history["deadlocked"]))
+    assert r.history["deadlocked"][0] > 0 and all(a > 0 for a in r.history["arrived"])
+    tau = r.pheromone
+    stub = [(grid.index((1, 3)), move_between((1, 3), (2, 3))), (grid.index((2, 3)), move_between((2, 3), (3, 3)))]
+    corridor = [(grid.index((1, c)), move_between((1, c), (1, c + 1))) for c in range(6)]
+    # no ant moves north out of (1, 3) (a wall): that edge only evaporates; so must the stub's
+    untouched = tau[grid.index((1, 3)), 0]
+    assert [tau[e] for e in stub] == [untouched, untouched]
+    assert all(tau[e] > untouched for e in corridor)  # the arrived ants did deposit
+    for after in snapshots[1:]:  # after every iteration's update, not only at the end
+        assert [after[e] for e in stub] == [after[grid.index((1, 3)), 0]] * 2
+
+
+# -- the ablation switches: each turns off one rule, as the run shows it --------------------
+def greedy_walk(grid: GridMap, start, goal, directional: bool) -> list:
+    """The walk of an ant that always takes the move of largest eta (q0 = 1 on uniform tau)."""
+    moves = grid.neighbours().cells
+    eta = edge_heuristic(moves, grid.width, grid.index(goal), directional=directional)
+    cell, seen, walk = grid.index(start), {grid.index(start)}, [start]
+    while cell != grid.index(goal):
+        allowed = [d for d in range(8) if moves[cell, d] >= 0 and moves[cell, d] not in seen]
+        d = max(allowed, key=lambda d: (eta[cell, d], -d))
+        cell = int(moves[cell, d])
+        seen.add(cell)
+        walk.append(grid.cell(cell))
+    return walk
+
+
+def first_update(grid, start, goal, **change):
+    """Iteration 1 of one greedy ant: its walk, the pheromone it left, and the run's rho series."""
+    r, snapshots, _ = watch(grid, start, goal, "tiaco", seed=0, ants=1, iterations=12, q0=1.0, n_ta=2, n_tb=6,
+                            stagnation_a=1, stagnation_b=1, **change)
+    return r, snapshots[1]
+
+
+def test_tiaco_ablation_switches_change_one_rule_each():
+    grid = GridMap(np.zeros((6, 9), dtype=bool))
+    start, goal = (0, 0), (5, 3)
+    directional, plain = greedy_walk(grid, start, goal, True), greedy_walk(grid, start, goal, False)
+    assert directional != plain, "the map must tell the two heuristics apart"
+    runs = {name: first_update(grid, start, goal, **change) for name, change in TIACO_IMPROVEMENTS.items()}
+    runs["tiaco"] = first_update(grid, start, goal)
+    for name, (r, tau) in runs.items():
+        heuristic_on = name != "directional"
+        walk = directional if heuristic_on else plain
+        assert r.history["best"][0] == pytest.approx(path_length(walk)), name
+        # the deposit on the walk: rho * Q / L (formula 7, one ant of rank 1) or Q / L (formula 3)
+        edge = (grid.index(walk[0]), move_between(walk[0], walk[1]))
+        gained = tau[edge] - 0.4 * 8.0
+        q_over_l = 10.0 / r.history["best"][0]
+        assert gained == pytest.approx(q_over_l if name == "high_quality" else 0.6 * q_over_l, rel=1e-9), name
+        # evaporation: rho0 throughout, or formula 6's schedule
+        adaptive = name != "adaptive_rho"
+        assert (len(set(r.history["rho"])) > 1) == adaptive, name
+        if adaptive:
+            assert r.history["rho"] == pytest.approx(formula_6_schedule(r.history, 0.6, 2, 6, 12, 1, 1)), name
+    assert PRESETS["tiaco"].directional
