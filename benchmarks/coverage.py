@@ -20,7 +20,7 @@ zones). Radii 0.15 m and 0.3 m, tool width 2r, default options otherwise.
 
     python benchmarks/coverage.py                  # every shared map, 10 generated plans
     python benchmarks/coverage.py --quick          # turtlebot3, aws_small_house, 2 generated plans
-    python benchmarks/coverage.py --generated 4 --radii 0.3 --order nn2opt --jsonl rows.jsonl
+    python benchmarks/coverage.py --generated 4 --radii 0.3 --order nn2opt --jsonl rows.jsonl --figures figs/
 """
 
 from __future__ import annotations
@@ -41,6 +41,7 @@ import antpath
 from antpath.coverage.generate import generate_floorplan
 from antpath.coverage.planner import STAGES, cover
 from antpath.coverage.validate import validate_cover_path
+from antpath.viz.coverage import save_cover_figure
 
 FLOORPLANS = Path(__file__).resolve().parents[1].parent / "shared" / "benchmarks" / "floorplans"
 #: label, map, keepout mask (relative to FLOORPLANS)
@@ -84,6 +85,10 @@ def measure(label: str, grid: antpath.GridMap, keepout, radius_m: float, args: a
     except Exception as exc:  # a benchmark reports every map, also the one that fails
         traceback.print_exc(file=sys.stderr)
         return dict(row, error=f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}")
+    if args.figures:
+        name = "".join(ch if ch.isalnum() else "_" for ch in label).strip("_")
+        args.figures.mkdir(parents=True, exist_ok=True)
+        save_cover_figure(grid, r, args.figures / f"{name}_r{radius_m:g}.png", force=True)
     path = np.asarray(r.path)
     bad = ~r.reachable[path[:, 0], path[:, 1]]
     if r.forbidden is not None:
@@ -153,6 +158,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0, help="the ordering's seed (default 0)")
     parser.add_argument("--no-yardstick", action="store_true", help="skip the yardstick (faster, no gap column)")
     parser.add_argument("--jsonl", type=Path, help="also append one JSON object per row to this file")
+    parser.add_argument("--figures", type=Path, metavar="DIR", help="also draw each plan to DIR/<map>_r<r>.png")
     args = parser.parse_args()
     if args.generated is None:
         args.generated = 2 if args.quick else 10

@@ -4,9 +4,10 @@ and a passes heat map; and a GIF of the robot sweeping.
 The figure has two panels, both in map-frame metres (x right, y up, from the map's
 resolution and origin; in cells when the map has no resolution), cropped to the free space:
 
-- the plan: free floor white, rooms tinted by label, walls and obstacles black, the
-  unknown (or the inside of obstacles) grey, keepout zones red, sweepable cells the plan
-  missed magenta; lanes blue, transits orange, the edge pass green, the dock a green dot;
+- the plan: the sweepable floor tinted by room, free floor no plan can reach white,
+  walls and obstacles black, the unknown (or the inside of obstacles) grey, keepout zones
+  red and hatched, sweepable cells the plan missed magenta (ringed when few); lanes blue,
+  transits orange, the edge pass green, the dock a green dot;
 - the coverage count: how many times each cell entered the robot's footprint, with a
   colour bar.
 
@@ -58,7 +59,7 @@ FIGURE_FORMATS = (".png", ".pdf", ".svg")
 KINDS = {"lane": ("tab:blue", "lanes"), "transit": ("tab:orange", "transits"), "edge": ("tab:green", "edge pass")}
 WALL, UNKNOWN_GREY, MISSED, FORBIDDEN = "#000000", "#c8c8c8", "#e7298a", "#e41a1c"
 #: free floor no plan can clean (farther than r from every reachable centre)
-OUT_OF_REACH = "#eeeeee"
+OUT_OF_REACH = "#ffffff"
 #: light room tints (cycled by label)
 ROOM_TINTS = ("#dbe9f6", "#fde0c5", "#d9f0d3", "#e7dcf2", "#fff5bf", "#d4f1f1", "#f9d5e5", "#e2e2d0")
 _DPI = 110
@@ -79,24 +80,36 @@ def _mask(result: CoverResult, name: str, shape: tuple[int, int]) -> np.ndarray 
     return value
 
 
+def _floor_tint(grid: GridMap, result: CoverResult) -> np.ndarray:
+    """RGB of the floor: sweepable cells tinted by room (their nearest room's), the rest white."""
+    rgb = np.ones((*grid.shape, 3))
+    tints = np.array([_rgb(c) for c in ROOM_TINTS])
+    rooms, sweepable = _mask(result, "rooms", grid.shape), _mask(result, "sweepable", grid.shape)
+    floor = ~grid.blocked if sweepable is None else sweepable.astype(bool) & ~grid.blocked
+    if rooms is None or not (rooms > 0).any():
+        if sweepable is not None:
+            rgb[floor] = tints[0]
+        return rgb
+    # room labels often stop at the reachable cells; the strip beside the walls takes the
+    # label of the nearest room cell, so a room reads as one colour up to its walls
+    _, (near_r, near_c) = ndimage.distance_transform_edt(rooms <= 0, return_indices=True)
+    label = rooms[near_r, near_c]
+    if sweepable is None:
+        floor &= rooms > 0
+    rgb[floor] = tints[(label[floor] - 1) % len(tints)]
+    return rgb
+
+
 def _background(grid: GridMap, result: CoverResult, unknown: np.ndarray | None) -> np.ndarray:
     """RGB image: floor, room tints, walls black, unknown grey, keepout red, missed magenta."""
     blocked = grid.blocked
-    rgb = np.ones((*grid.shape, 3))
-    rooms = _mask(result, "rooms", grid.shape)
-    if rooms is not None:
-        labelled = (rooms > 0) & ~blocked
-        tints = np.array([_rgb(c) for c in ROOM_TINTS])
-        rgb[labelled] = tints[(rooms[labelled] - 1) % len(tints)]
+    rgb = _floor_tint(grid, result)
     if unknown is None:
         # without an unknown layer, a blocked cell more than two cells from the floor is
         # drawn as the inside of an obstacle (walls are 1-3 cells thick at 0.05 m)
         unknown = blocked & ~ndimage.binary_dilation(~blocked, structure=np.ones((5, 5), bool))
     elif np.shape(unknown) != grid.shape:
         raise InvalidParameter(f"the unknown mask has shape {np.shape(unknown)} but the map is {grid.shape}")
-    sweepable = _mask(result, "sweepable", grid.shape)
-    if sweepable is not None:
-        rgb[~blocked & ~sweepable.astype(bool)] = _rgb(OUT_OF_REACH)
     rgb[blocked] = _rgb(WALL)
     rgb[blocked & np.asarray(unknown, dtype=bool)] = _rgb(UNKNOWN_GREY)
     forbidden = _mask(result, "forbidden", grid.shape)
