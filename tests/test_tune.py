@@ -7,12 +7,13 @@ import pytest
 import antpath
 from antpath.cli import build_parser, main
 from antpath.cli.colony_options import colony_parameters, read_config
-from antpath.errors import CampaignError, InvalidParameter
+from antpath.errors import CampaignError, InvalidParameter, OutputExists
 from antpath.experiments.campaign import read_rows
 from antpath.experiments.tune import (
     NO_PATH_GAP,
     PENALTY,
     objective_term,
+    parse_problem,
     split,
     tune,
     with_budget,
@@ -132,3 +133,12 @@ def test_cli_errors_are_one_line(tmp_path, capsys):
     assert len(lines) == 4 and all(line.startswith("antpath: error: ") for line in lines)
     assert "is a file" in lines[0] and "not a colony preset" in lines[1] and "--budget 5" in lines[2]
     assert "random:SEED:SIZE:DENSITY" in lines[3]
+
+
+def test_a_foreign_file_under_a_generated_map_s_name_is_never_used(tmp_path):
+    first = parse_problem("random:9:12:0.2", tmp_path)
+    assert parse_problem("random:9:12:0.2", tmp_path) == first  # the same map, reused
+    (tmp_path / "random-8-12-0.2.txt").write_text("0 0\n0 0\n")
+    with pytest.raises(OutputExists, match="is not the map random:8:12:0.2 generates"):
+        parse_problem("random:8:12:0.2", tmp_path)
+    assert (tmp_path / "random-8-12-0.2.txt").read_text() == "0 0\n0 0\n"

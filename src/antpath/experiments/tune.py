@@ -46,7 +46,7 @@ from typing import Any
 import numpy as np
 
 from ..aco.presets import PRESETS
-from ..errors import CampaignError, InvalidParameter
+from ..errors import CampaignError, InvalidParameter, OutputExists
 from ..grid import GridMap
 from .campaign import (
     CampaignSummary,
@@ -202,6 +202,8 @@ def parse_problem(entry: str, maps_dir: Path) -> Problem:
         A malformed ``random:`` entry or a .scen file without a problem in range.
     MapNotFound, InvalidMap
         A map that is missing or unreadable.
+    OutputExists
+        A file in ``maps_dir`` has the generated map's name but other cells.
     """
     from ..io import save_map
 
@@ -216,6 +218,9 @@ def parse_problem(entry: str, maps_dir: Path) -> Problem:
         if not path.exists():
             maps_dir.mkdir(parents=True, exist_ok=True)
             save_map(grid, path)
+        elif not np.array_equal(load_cached(str(path)).blocked, grid.blocked):
+            # never run (or replace) a file of that name that is not this generated map
+            raise OutputExists(f"{path} exists and is not the map {entry} generates; move it or choose another --out")
         return Problem(grid.name, str(path))
     if entry.endswith(".scen"):
         return scenario_problem(entry)
