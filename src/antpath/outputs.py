@@ -127,7 +127,7 @@ def check_output(
     >>> check_output(m, "--plot", inputs=[m], force=True)
     Traceback (most recent call last):
     ...
-    antpath.errors.OutputExists: --plot ... is an input of this run (...); antpath never overwrites its inputs, choose another file name
+    antpath.errors.OutputExists: --plot ... is an input of this run (...); antpath never overwrites its inputs, ...
     """
     target = Path(path)
     for source in inputs:
@@ -157,7 +157,7 @@ def check_output_folder(path: PathLike, option: str = "--out") -> Path:
     >>> check_output_folder(f / "sub")
     Traceback (most recent call last):
     ...
-    antpath.errors.OutputWriteError: --out .../notes.txt/sub lies under .../notes.txt, which is a file; name a folder for the outputs
+    antpath.errors.OutputWriteError: --out .../notes.txt/sub lies under .../notes.txt, which is a file; ...
 
     Raises
     ------

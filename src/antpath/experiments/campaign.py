@@ -24,6 +24,7 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
@@ -31,20 +32,27 @@ import math
 import os
 import sys
 import time
+import warnings
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, TextIO
 
-from ..errors import CampaignError
+from ..errors import AntpathWarning, CampaignError, CampaignLocked
 from ..grid import Cell, GridMap
+from ..outputs import check_output_folder
 from ..result import PlanResult
 
 #: columns that measure the machine, not the algorithm: they differ between equal runs
 TIMING_COLUMNS = ("seconds", "compile_seconds")
 
 DASK_MISSING = "--scheduler needs the optional extra: pip install 'antpath[dask]'"
+
+try:  # POSIX; elsewhere a folder is not locked
+    import fcntl
+except ImportError:  # pragma: no cover
+    fcntl = None  # type: ignore[assignment]
 
 
 # -- the run spec ---------------------------------------------------------------------
@@ -285,6 +293,54 @@ def _existing(path: Path) -> tuple[list[str] | None, set[str]]:
     return header, {row["key"] for row in rows}
 
 
+def drop_duplicate_rows(path: str | os.PathLike) -> int:
+    """Keep the first row of each run key (and one header); return how many lines were dropped.
+
+    Two campaigns that once wrote the same CSV at the same time left every run twice and
+    a second header; the file is rewritten (atomically) without them.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> p = pathlib.Path(tempfile.mkdtemp()) / "runs.csv"
+    >>> _ = p.write_text("key,x\\na,1\\nkey,x\\na,1\\nb,2\\n")
+    >>> drop_duplicate_rows(p), p.read_text().split()
+    (2, ['key,x', 'a,1', 'b,2'])
+
+    Raises
+    ------
+    CampaignError
+        When the file has no ``key`` column.
+    """
+    path = Path(path)
+    with open(path, "rb") as f:
+        lines = f.read().splitlines(keepends=True)
+    if not lines:
+        return 0
+    header = next(csv.reader([lines[0].decode("utf-8")]))
+    if "key" not in header:
+        raise CampaignError(f"{path}: no 'key' column, so it is not a campaign CSV and cannot be resumed")
+    column = header.index("key")
+    seen: set[str] = {"key"}  # a repeated header line is dropped with the duplicates
+    kept = [lines[0]]
+    for line in lines[1:]:
+        values = next(csv.reader([line.decode("utf-8")]), [])
+        key = values[column] if len(values) > column else None
+        if key is None or key not in seen:
+            kept.append(line)
+            if key is not None:
+                seen.add(key)
+    dropped = len(lines) - len(kept)
+    if dropped:
+        temporary = path.with_name(path.name + ".dedup")
+        with open(temporary, "wb") as f:
+            f.writelines(kept)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(temporary, path)
+    return dropped
+
+
 def comparable(rows: Iterable[Mapping[str, Any]], drop: Sequence[str] = TIMING_COLUMNS) -> list[dict]:
     """Rows without their timing columns, sorted by key: equal for equal campaigns."""
     out = [{k: v for k, v in row.items() if k not in drop} for row in rows]
@@ -344,8 +400,20 @@ def _serial(specs: Sequence[RunSpec], row_fn: RowFn) -> Iterator[dict]:
         yield execute(spec, row_fn)
 
 
+def _close_inherited_locks() -> None:
+    """In a forked worker: close the folder locks' descriptors (the campaign holds them, not its workers).
+
+    Otherwise a worker still dying after its campaign was killed would keep the folder
+    locked for a moment, and ``--resume`` right after the kill would be refused.
+    """
+    for fd, *_ in _HELD.values():
+        with contextlib.suppress(OSError):
+            os.close(fd)
+    _HELD.clear()
+
+
 def _processes(specs: Sequence[RunSpec], row_fn: RowFn, jobs: int) -> Iterator[dict]:
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
+    with ProcessPoolExecutor(max_workers=jobs, initializer=_close_inherited_locks) as pool:
         pending = {pool.submit(execute, spec, row_fn) for spec in specs}
         try:
             while pending:
@@ -407,6 +475,129 @@ def _dask(specs: Sequence[RunSpec], row_fn: RowFn, scheduler: Any) -> Iterator[d
                 cluster.close()
 
 
+# -- one campaign per folder, workers bounded by the cores ----------------------------
+#: the lock file in a campaign's output folder (it holds the PID of the campaign holding it)
+LOCK_NAME = ".antpath.lock"
+#: folders this process holds: resolved path -> [fd, depth, pid] (re-entrant per process)
+_HELD: dict[str, list[int]] = {}
+
+
+def _holder(fd: int) -> str:
+    try:
+        words = os.pread(fd, 200, 0).decode("utf-8", "replace").split()
+    except OSError:
+        words = []
+    return f"PID {words[0]}" if words and words[0].isdigit() else "a process that has not written its PID yet"
+
+
+def _acquire(folder: Path, option: str) -> int:
+    fd = os.open(folder / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        holder = _holder(fd)
+        os.close(fd)
+        raise CampaignLocked(
+            f"{option} {folder} is in use by another antpath campaign ({holder}); wait for it to finish, "
+            f"or choose another {option}"
+        ) from None
+    os.ftruncate(fd, 0)
+    os.pwrite(fd, f"{os.getpid()} antpath campaign lock\n".encode(), 0)
+    return fd
+
+
+@contextlib.contextmanager
+def hold_folder(folder: str | os.PathLike, option: str = "--out") -> Iterator[Path]:
+    """Hold a campaign's output folder for the duration of a ``with`` block.
+
+    An OS lock (``fcntl.flock`` on ``FOLDER/.antpath.lock``) that the OS releases when the
+    process ends, however it ends (a SIGKILL included), so ``--resume`` always works after a
+    kill. The same process may hold a folder again (re-entrant); another process cannot.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with hold_folder(tempfile.mkdtemp()) as folder:
+    ...     (folder / LOCK_NAME).read_text().split()[1:]
+    ['antpath', 'campaign', 'lock']
+
+    Raises
+    ------
+    CampaignLocked
+        Another process holds the folder; the message names it and that process's PID.
+    OutputWriteError
+        The folder is a file, lies under one, or cannot be written.
+    """
+    path = check_output_folder(folder, option)
+    key = str(path.resolve())
+    held = _HELD.get(key)
+    if fcntl is None or (held is not None and held[2] == os.getpid()):
+        if held is not None:
+            held[1] += 1
+        try:
+            yield path
+        finally:
+            if held is not None:
+                held[1] -= 1
+        return
+    fd = _acquire(path, option)
+    _HELD[key] = [fd, 1, os.getpid()]
+    try:
+        yield path
+    finally:
+        del _HELD[key]
+        fcntl.flock(fd, fcntl.LOCK_UN)
+        os.close(fd)
+
+
+def available_cores() -> int:
+    """CPU cores this process may use: ``os.process_cpu_count()``, else its affinity, else ``os.cpu_count()``.
+
+    >>> available_cores() >= 1
+    True
+    """
+    count = getattr(os, "process_cpu_count", None)
+    if count is not None:
+        n = count()
+    else:
+        try:
+            n = len(os.sched_getaffinity(0))
+        except (AttributeError, OSError):
+            n = os.cpu_count()
+    return max(1, n or 1)
+
+
+def clamp_jobs(jobs: int, runs: int, option: str = "--jobs") -> int:
+    """Worker processes for ``runs`` runs: ``jobs``, bounded by the cores and by the runs.
+
+    ``jobs=0`` means one per core. When the bound lowers ``jobs``, an
+    :class:`~antpath.errors.AntpathWarning` says so (the command prints it as one line).
+
+    Examples
+    --------
+    >>> clamp_jobs(1, 10), clamp_jobs(0, 1)
+    (1, 1)
+
+    Raises
+    ------
+    CampaignError
+        When ``jobs`` is negative or not a whole number.
+    """
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 0:
+        raise CampaignError(f"{option} must be a whole number >= 0 (0 = one per core), got {jobs!r}")
+    cores = available_cores()
+    limit = max(1, min(cores, runs))
+    if jobs == 0:
+        return limit
+    if jobs <= limit:
+        return jobs
+    why = f"{cores} CPU core{'s' if cores != 1 else ''} available" if cores <= runs else \
+        f"{runs} run{'s' if runs != 1 else ''} to do"
+    warnings.warn(f"{option} {jobs}: using {limit} worker process{'es' if limit != 1 else ''} ({why})",
+                  AntpathWarning, stacklevel=2)
+    return limit
+
+
 # -- the campaign ---------------------------------------------------------------------
 @dataclass
 class CampaignSummary:
@@ -439,6 +630,11 @@ def _prepare(path: Path, resume: bool, overwrite: bool) -> tuple[list[str] | Non
         return None, set(), 0
     if resume:
         trimmed = trim_partial_line(path)
+        dropped = drop_duplicate_rows(path)
+        if dropped:
+            warnings.warn(f"{path}: dropped {dropped} duplicate line{'s' if dropped != 1 else ''} (a run key or the "
+                          "header written twice, by two campaigns on one folder); kept the first of each",
+                          AntpathWarning, stacklevel=3)
         header, done_keys = _existing(path)
         return header, done_keys, trimmed
     if overwrite:
@@ -468,7 +664,8 @@ def run_campaign(
         The CSV; rows are appended as runs finish (in completion order), each flushed
         and fsynced. Its directory is created.
     jobs : int
-        Local worker processes; 1 runs in this process.
+        Local worker processes; 1 runs in this process, 0 one per core. Bounded by the
+        cores and by the runs left to do (:func:`clamp_jobs` says so when it lowers it).
     scheduler : str or dask Client, optional
         ``"tcp://HOST:PORT"`` (a dask.distributed scheduler; workers need antpath
         installed and the map files at the same paths), ``"local"`` (a LocalCluster) or
@@ -487,15 +684,34 @@ def run_campaign(
     Returns
     -------
     CampaignSummary
+
+    Raises
+    ------
+    CampaignLocked
+        Another process is running a campaign in the same folder.
+    CampaignError
+        An existing CSV without ``resume``/``overwrite``, a CSV that is not a campaign's, bad ``jobs``.
+    OutputWriteError
+        The CSV's folder is a file, lies under one, or cannot be written.
     """
     path = Path(csv_path)
     specs = unique(specs)
-    if jobs < 1:
-        raise CampaignError(f"jobs must be >= 1, got {jobs}")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AntpathWarning)  # said below, against the runs left to do
+        clamp_jobs(jobs, len(specs))  # a bad value fails before the folder is touched
     if isinstance(scheduler, str):  # a Client object means dask is there
         _require_dask()
+    with hold_folder(path.parent):
+        return _run_held(specs, path, jobs, scheduler, resume, overwrite, progress, row_fn)
+
+
+def _run_held(specs: list[RunSpec], path: Path, jobs: int, scheduler: Any, resume: bool, overwrite: bool,
+              progress: bool | None, row_fn: RowFn) -> CampaignSummary:
+    """The body of :func:`run_campaign`, with the output folder held."""
     header, done_keys, trimmed = _prepare(path, resume, overwrite)
     todo = [s for s in specs if s.key not in done_keys]
+    if scheduler is None and todo:
+        jobs = clamp_jobs(jobs, len(todo))
     t0 = time.monotonic()
     bar = Progress(len(todo), enabled=progress)
     writer = RowWriter(path, header)
