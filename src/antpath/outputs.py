@@ -26,7 +26,7 @@ Examples
 >>> from antpath.outputs import check_output
 >>> from antpath.errors import OutputExists
 >>> folder = pathlib.Path(tempfile.mkdtemp())
->>> (folder / "map.png").write_bytes(b"\\x89PNG not antpath's") and None
+>>> (folder / "map.png").write_bytes(b"\\x89PNG a photo") and None
 >>> try:
 ...     check_output(folder / "map.png", "--plot")
 ... except OutputExists as exc:
