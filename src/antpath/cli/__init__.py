@@ -25,8 +25,11 @@ Examples
 from __future__ import annotations
 
 import argparse
+import errno
 import json
+import os
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
@@ -37,6 +40,7 @@ from ..errors import (
     EXIT_FOUND,
     EXIT_NO_PATH,
     AntpathError,
+    AntpathWarning,
     InvalidParameter,
     PlotWriteError,
     UsageError,
@@ -54,6 +58,10 @@ from .tune import add_parser as add_tune_parser
 
 PROG = "antpath"
 EXIT_INTERRUPTED = 130
+#: 128 + SIGPIPE: what a shell reports for a command whose output pipe was closed
+EXIT_BROKEN_PIPE = 141
+#: OS errors that mean "no room to write" (full disk, quota, file too large)
+_DISK_FULL = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG}
 
 EXIT_CODES_HELP = """\
 exit codes:
@@ -352,16 +360,62 @@ def _fail(message: str, code: int = EXIT_BAD_INPUT) -> int:
     return code
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line ``argv`` (default: ``sys.argv[1:]``) and return the exit code."""
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """antpath's own warnings as one line ``antpath: warning: ...``; others as Python shows them."""
+    if issubclass(category, AntpathWarning):
+        print(f"{PROG}: warning: {' '.join(str(message).split())}", file=sys.stderr)
+    else:
+        _PYTHON_SHOWWARNING(message, category, filename, lineno, file, line)
+
+
+_PYTHON_SHOWWARNING = warnings.showwarning
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null, so the interpreter's last flush cannot fail a second time."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # captured (tests) or closed: nothing to do
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, fd)
+    os.close(devnull)
+
+
+def _run(argv: Sequence[str] | None) -> int:
     try:
         try:
             args = build_parser().parse_args(argv)
         except UsageError as exc:
             return _fail(str(exc))
-        return args.run(args)
+        code = args.run(args)
+        sys.stdout.flush()  # a closed pipe or a full disk shows here, not at the interpreter's exit
+        return code
     except AntpathError as exc:
         return _fail(str(exc), exc.exit_code)
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line ``argv`` (default: ``sys.argv[1:]``) and return the exit code.
+
+    A closed stdout (``antpath plan ... | head -c 10``) ends quietly with exit code 141
+    (128 + SIGPIPE, as a shell reports a command killed by a closed pipe); a full disk
+    (``> /dev/full``, a CSV on a full file system) is one line and exit code 2.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("default", AntpathWarning)  # each warning once per run
+        warnings.showwarning = _show_warning
+        try:
+            return _run(argv)
+        except BrokenPipeError:
+            _quiet_stdout()
+            return EXIT_BROKEN_PIPE
+        except OSError as exc:
+            if exc.errno not in _DISK_FULL:
+                raise
+            _quiet_stdout()
+            where = exc.filename or "the output"
+            return _fail(f"cannot write {where}: {exc.strerror or exc}; free some space or write elsewhere")
