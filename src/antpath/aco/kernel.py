@@ -147,119 +147,112 @@ class WalkBuffers(NamedTuple):
     visited: np.ndarray  # (cells,) int64: stamp of the last ant that entered the cell
 
 
+# construct_walks: the ants of one iteration, one walk_ant call each.
+#
+# Transition: with probability q0 the move of largest weight tau**alpha * eta**beta (ACS's
+# pseudo-random-proportional rule), else a move drawn with probability proportional to its
+# weight (formula 1). With local_xi > 0 each traversed edge gets ACS's local update
+# tau <- (1 - xi) tau + xi tau0 at once.
+#
+# A deadlocked ant (no unvisited free neighbour) stops, as the paper has it, unless backtrack:
+# then it steps back along its own walk, the dead cell staying taboo, and goes on from there
+# (out.retreats[k] counts those steps). Every cell is entered at most once either way, so a
+# walk ends within 2 x cells steps.
+#
+# out.visited holds, per cell, the stamp of the last ant that entered it, so it never needs
+# clearing. Ant k's walk is out.cells[k, :out.length[k]] (cells) and
+# out.moves[k, :out.length[k] - 1] (moves).
 @njit(cache=True)
 def construct_walks(walk_map, pheromone, rule, start, goal, n_ants, rng_state, out, stamp):
-    """Walk ``n_ants`` ants from start, each avoiding the cells it has visited (taboo list).
-
-    Transition: with probability ``q0`` the move of largest weight tau**alpha * eta**beta
-    (ACS's pseudo-random-proportional rule), else a move drawn with probability
-    proportional to its weight (formula 1). With ``local_xi > 0`` each traversed edge
-    gets ACS's local update ``tau <- (1 - xi) tau + xi tau0`` at once.
-
-    A deadlocked ant (no unvisited free neighbour) stops, as the paper has it, unless
-    ``backtrack``: then it steps back along its own walk, the dead cell staying taboo,
-    and goes on from there (``retreats[k]`` counts those steps). Every cell is entered
-    at most once either way, so a walk ends within 2 x cells steps.
-
-    ``out.visited`` holds, per cell, the stamp of the last ant that entered it, so it never
-    needs clearing. Returns the next free stamp. Ant ``k``'s walk is
-    ``out.cells[k, :out.length[k]]`` (cells) and ``out.moves[k, :out.length[k] - 1]``.
-    """
-    moves, eta_beta = walk_map.moves, walk_map.eta_beta
-    tau, epoch, settles, now = pheromone.tau, pheromone.epoch, pheromone.settles, pheromone.now
-    alpha, q0, backtrack, local_xi, local_tau0, max_steps = (
-        rule.alpha, rule.q0, rule.backtrack, rule.local_xi, rule.local_tau0, rule.max_steps)
-    path_cells, path_moves, path_len = out.cells, out.moves, out.length
-    n_straight, n_diagonal, status, retreats, visited = (
-        out.n_straight, out.n_diagonal, out.status, out.retreats, out.visited)
+    """Walk ``n_ants`` ants from ``start`` (the rules in the comment above); returns the next free stamp."""
     weight = np.empty(8)  # once per call, reused by every step
     for k in range(n_ants):
         stamp += 1
-        cell = start
-        visited[cell] = stamp
-        path_cells[k, 0] = cell
-        length = 1
-        straight = 0
-        diagonal = 0
-        back = 0
-        state = DEADLOCKED
-        while True:
-            if cell == goal:
-                state = ARRIVED
-                break
-            if length > max_steps:
-                state = TOO_LONG
-                break
-            if epoch[cell] != now:
-                catch_up(tau, epoch, settles, now, cell)
-            total = 0.0
-            n_allowed = 0
-            best_w = -1.0
-            best_d = -1
-            for d in range(8):
-                j = moves[cell, d]
-                if j >= 0 and visited[j] != stamp:
-                    if alpha == 1.0:
-                        w = tau[cell, d] * eta_beta[cell, d]
-                    else:
-                        w = tau[cell, d] ** alpha * eta_beta[cell, d]
-                    weight[d] = w
-                    total += w
-                    n_allowed += 1
-                    if w > best_w:
-                        best_w = w
-                        best_d = d
-                else:
-                    weight[d] = -1.0  # not allowed
-            if n_allowed == 0:
-                if backtrack and length > 1:
-                    length -= 1
-                    if path_moves[k, length - 1] & 1:
-                        diagonal -= 1
-                    else:
-                        straight -= 1
-                    cell = path_cells[k, length - 1]
-                    back += 1
-                    continue
-                break  # deadlocked: no unvisited free neighbour
-            chosen = -1
-            if q0 > 0.0 and next_uniform(rng_state) < q0:
-                chosen = best_d
-            elif total > 0.0:
-                r = next_uniform(rng_state) * total
-                acc = 0.0
-                for d in range(8):
-                    if weight[d] >= 0.0:
-                        acc += weight[d]
-                        chosen = d
-                        if r < acc:
-                            break
-            else:
-                # every weight underflowed to 0: choose uniformly among the allowed moves
-                pick = int(next_uniform(rng_state) * n_allowed)
-                for d in range(8):
-                    if weight[d] >= 0.0:
-                        chosen = d
-                        if pick == 0:
-                            break
-                        pick -= 1
-            if local_xi > 0.0:
-                tau[cell, chosen] = (1.0 - local_xi) * tau[cell, chosen] + local_xi * local_tau0
-            path_moves[k, length - 1] = chosen
-            if chosen & 1:
-                diagonal += 1
-            else:
-                straight += 1
-            cell = moves[cell, chosen]
-            visited[cell] = stamp
-            path_cells[k, length] = cell
-            length += 1
-        path_len[k] = length
-        n_straight[k] = straight
-        n_diagonal[k] = diagonal
-        status[k] = state
-        retreats[k] = back
+        walk_ant(k, stamp, walk_map, pheromone, rule, start, goal, rng_state, out, weight)
     return stamp
+
+
+@njit(cache=True)
+def walk_ant(k, stamp, walk_map, pheromone, rule, start, goal, rng_state, out, weight):
+    """Ant ``k``'s walk into row ``k`` of ``out``, avoiding the cells it stamped (its taboo list)."""
+    moves, eta_beta = walk_map
+    tau, epoch, settles, now = pheromone
+    alpha, q0, backtrack, local_xi, local_tau0, max_steps = rule
+    path_cells, path_moves, visited = out.cells, out.moves, out.visited
+    cell = start
+    visited[cell] = stamp
+    path_cells[k, 0] = cell
+    length = 1
+    back = 0
+    state = DEADLOCKED
+    while True:
+        if cell == goal:
+            state = ARRIVED
+            break
+        if length > max_steps:
+            state = TOO_LONG
+            break
+        if epoch[cell] != now:
+            catch_up(tau, epoch, settles, now, cell)
+        total = 0.0
+        n_allowed = 0
+        best_w = -1.0
+        best_d = -1
+        for d in range(8):
+            j = moves[cell, d]
+            if j >= 0 and visited[j] != stamp:
+                if alpha == 1.0:
+                    w = tau[cell, d] * eta_beta[cell, d]
+                else:
+                    w = tau[cell, d] ** alpha * eta_beta[cell, d]
+                weight[d] = w
+                total += w
+                n_allowed += 1
+                if w > best_w:
+                    best_w = w
+                    best_d = d
+            else:
+                weight[d] = -1.0  # not allowed
+        if n_allowed == 0:
+            if backtrack and length > 1:
+                length -= 1
+                cell = path_cells[k, length - 1]
+                back += 1
+                continue
+            break  # deadlocked: no unvisited free neighbour
+        chosen = -1
+        if q0 > 0.0 and next_uniform(rng_state) < q0:
+            chosen = best_d
+        elif total > 0.0:
+            r = next_uniform(rng_state) * total
+            acc = 0.0
+            for d in range(8):
+                if weight[d] >= 0.0:
+                    acc += weight[d]
+                    chosen = d
+                    if r < acc:
+                        break
+        else:
+            # every weight underflowed to 0: choose uniformly among the allowed moves
+            pick = int(next_uniform(rng_state) * n_allowed)
+            for d in range(8):
+                if weight[d] >= 0.0:
+                    chosen = d
+                    if pick == 0:
+                        break
+                    pick -= 1
+        if local_xi > 0.0:
+            tau[cell, chosen] = (1.0 - local_xi) * tau[cell, chosen] + local_xi * local_tau0
+        path_moves[k, length - 1] = chosen
+        cell = moves[cell, chosen]
+        visited[cell] = stamp
+        path_cells[k, length] = cell
+        length += 1
+    diagonal = 0  # odd moves are diagonal; counted once the walk is final
+    for step in range(length - 1):
+        diagonal += path_moves[k, step] & 1
+    out.length[k], out.n_straight[k], out.n_diagonal[k] = length, length - 1 - diagonal, diagonal
+    out.status[k], out.retreats[k] = state, back
 
 
 @njit(cache=True)
