@@ -73,6 +73,7 @@ class ColonyParams:
     high_quality: bool = True
     weakening: bool = True
     local_search: bool = True
+    ls_ants: int = 1  # how many of the iteration's best ants the local search polishes
 
     def resolved(self) -> ColonyParams:
         """The same with the 0 = automatic fields filled in."""
@@ -88,7 +89,7 @@ RANGES = {
     "beta": ("float", 0.0, 20.0), "rho": ("float", 1e-6, 0.999999), "q0": ("float", 0.0, 1.0),
     "q": ("float", 1e-9, 1e9), "lam": ("float", 1e-6, 1.0), "p_best": ("float", 1e-6, 0.999999),
     "n_ta": ("int", 0, 1000000), "n_tb": ("int", 0, 1000000), "stagnation_a": ("int", 1, 1000000),
-    "stagnation_b": ("int", 1, 1000000), "weaken_after": ("int", 0, 1000000),
+    "stagnation_b": ("int", 1, 1000000), "weaken_after": ("int", 0, 1000000), "ls_ants": ("int", 1, 10000),
 }
 SWITCHES = ("adaptive_rho", "high_quality", "weakening", "local_search")
 
@@ -192,11 +193,11 @@ class ColonyRun:
         kernel.fill_choice(self.tau, self.eta_beta, p.alpha, self.choice)
         self.stamp = kernel.construct_tours(self.choice, self.instance.cost, self.instance.cluster, self.k, p.ants,
                                             p.q0, self.rng, self.mark, self.stamp, self.tours, self.lengths)
-        best = int(np.argmin(self.lengths))
         if self.search is not None:
-            self.lengths[best] = self.search.run(self.tours[best])
-            best = int(np.argmin(self.lengths))
-        return best
+            # the ls_ants shortest tours, shortest first (stable: ties keep the ants' order)
+            for a in np.argsort(self.lengths, kind="stable")[: p.ls_ants]:
+                self.lengths[a] = self.search.run(self.tours[a])
+        return int(np.argmin(self.lengths))
 
     def update(self, n: int, best: int) -> float:
         """Record the best, choose rho, evaporate, deposit and clamp; return rho."""

@@ -6,7 +6,10 @@ moves until none improves the tour:
 
 - **2-opt for asymmetric costs**: reversing the tour between positions i and j turns every
   transit inside the segment round, so the segment's cost is recomputed from the reversed
-  directions (prefix sums of the forward and the backward costs make each move O(1)).
+  directions (prefix sums of the forward and the backward costs make each move O(1)). A
+  mirrored variant also swaps each node of the segment for its mirror (:func:`mirrors`: the
+  same cell swept from the other end): the move that matters on coverage instances, where
+  a run of cells visited backwards should also be swept backwards.
 - **or-opt**: move a run of 1-3 consecutive clusters elsewhere, orientation kept.
 - **node re-selection**: for the current cluster order, choose the node of every cluster
   by a shortest path through the layers of the order (dock -> cluster 1 -> ... -> dock),
@@ -62,6 +65,33 @@ def cluster_arrays(instance: GTSPInstance) -> tuple[np.ndarray, np.ndarray]:
     return offsets, nodes
 
 
+def mirrors(instance: GTSPInstance) -> np.ndarray:
+    """Each node's mirror: the node of its cluster that sweeps the cell the other way round.
+
+    Read from the matrix alone: the mirror m of b minimises cost[b, m] + cost[m, b] over the
+    other nodes of b's cluster (0 when m enters where b leaves and leaves where b enters;
+    transits inside one cluster are never part of a tour, so they are free to tell this).
+    A node alone in its cluster is its own mirror. Ties: the lowest node.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath.coverage.order.instance import GTSPInstance
+    >>> c = np.array([[0, 1, 1, 1], [1, 0, 3, 0], [1, 3, 0, 4], [1, 0, 4, 0.]])
+    >>> mirrors(GTSPInstance(cost=c, cluster=np.array([0, 1, 1, 1]))).tolist()
+    [0, 3, 1, 1]
+    """
+    out = np.arange(instance.n_nodes)
+    for members in instance.members:
+        if len(members) < 2:
+            continue
+        sub = instance.cost[np.ix_(members, members)]
+        both = sub + sub.T
+        np.fill_diagonal(both, np.inf)
+        out[members] = members[np.argmin(both, axis=1)]
+    return out
+
+
 @njit(cache=True)
 def tour_length(cost, tour, k):
     """Cost of the closed tour ``tour[:k]`` (back to ``tour[0]``)."""
@@ -91,42 +121,54 @@ def nearest_neighbour_kernel(cost, cluster, n_clusters, tour, seen):
 
 
 @njit(cache=True)
-def _prefix(cost, tour, k, fwd, bwd):
-    """fwd[p] / bwd[p]: cost of tour[0..p] walked forwards / each edge walked backwards."""
-    fwd[0] = 0.0
-    bwd[0] = 0.0
+def _prefix(cost, tour, k, mirror, pre):
+    """Running costs of tour[0..p]: pre[0] forwards, pre[1] every edge walked backwards,
+    pre[2] backwards through the mirrored nodes (see :func:`mirrors`)."""
+    pre[0, 0] = 0.0
+    pre[1, 0] = 0.0
+    pre[2, 0] = 0.0
     for p in range(1, k):
-        fwd[p] = fwd[p - 1] + cost[tour[p - 1], tour[p]]
-        bwd[p] = bwd[p - 1] + cost[tour[p], tour[p - 1]]
+        pre[0, p] = pre[0, p - 1] + cost[tour[p - 1], tour[p]]
+        pre[1, p] = pre[1, p - 1] + cost[tour[p], tour[p - 1]]
+        pre[2, p] = pre[2, p - 1] + cost[mirror[tour[p]], mirror[tour[p - 1]]]
 
 
 @njit(cache=True)
-def two_opt_pass(cost, tour, k, fwd, bwd):
-    """One sweep of asymmetric 2-opt: every improving reversal of positions i..j (1 <= i < j < k)
-    is applied as soon as it is found (first improvement); return the total saving."""
-    _prefix(cost, tour, k, fwd, bwd)
+def _reverse(tour, lo, hi, mirror, mirrored):
+    """Reverse tour[lo..hi] in place, replacing each node by its mirror when ``mirrored``."""
+    while lo <= hi:
+        t = tour[lo]
+        u = tour[hi]
+        tour[lo] = mirror[u] if mirrored else u
+        tour[hi] = mirror[t] if mirrored else t
+        lo += 1
+        hi -= 1
+
+
+@njit(cache=True)
+def two_opt_pass(cost, tour, k, mirror, pre):
+    """One sweep of asymmetric 2-opt, each improving move applied when found; return the saving.
+
+    Reversing positions i..j (1 <= i < j < k) walks every transit inside the segment the
+    other way: its cost is re-read from the reversed directions (``pre[1]``). The mirrored
+    variant also swaps every node of the segment for its mirror (the way of sweeping the same
+    cell from the other end), so a cell swept backwards keeps cheap transits (``pre[2]``).
+    """
+    _prefix(cost, tour, k, mirror, pre)
     total = 0.0
     for i in range(1, k - 1):
-        j = i + 1
-        while j < k:
+        for j in range(i + 1, k):
             a = tour[i - 1]
             b = tour[i]
             c = tour[j]
             d = tour[(j + 1) % k]
-            old = cost[a, b] + (fwd[j] - fwd[i]) + cost[c, d]
-            new = cost[a, c] + (bwd[j] - bwd[i]) + cost[b, d]
-            if old - new > EPS:
-                total += old - new
-                lo = i
-                hi = j
-                while lo < hi:
-                    t = tour[lo]
-                    tour[lo] = tour[hi]
-                    tour[hi] = t
-                    lo += 1
-                    hi -= 1
-                _prefix(cost, tour, k, fwd, bwd)
-            j += 1
+            old = cost[a, b] + (pre[0, j] - pre[0, i]) + cost[c, d]
+            plain = cost[a, c] + (pre[1, j] - pre[1, i]) + cost[b, d]
+            flipped = cost[a, mirror[c]] + (pre[2, j] - pre[2, i]) + cost[mirror[b], d]
+            if old - min(plain, flipped) > EPS:
+                total += old - min(plain, flipped)
+                _reverse(tour, i, j, mirror, flipped < plain)
+                _prefix(cost, tour, k, mirror, pre)
     return total
 
 
@@ -208,17 +250,17 @@ def reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred):
 
 
 @njit(cache=True)
-def local_search_kernel(cost, offsets, nodes, cluster, tour, k, fwd, bwd, tmp, dist, pred):
+def local_search_kernel(cost, offsets, nodes, cluster, mirror, tour, k, pre, tmp, dist, pred):
     """2-opt, or-opt and node re-selection on ``tour[:k]`` until none improves; return the cost."""
     if k <= 2:
         reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred)
         return tour_length(cost, tour, k)
     while True:
         gain = 0.0
-        g = two_opt_pass(cost, tour, k, fwd, bwd)
+        g = two_opt_pass(cost, tour, k, mirror, pre)
         while g > 0.0:
             gain += g
-            g = two_opt_pass(cost, tour, k, fwd, bwd)
+            g = two_opt_pass(cost, tour, k, mirror, pre)
         g = or_opt_pass(cost, tour, k, tmp)
         while g > 0.0:
             gain += g
@@ -247,14 +289,15 @@ class LocalSearch:
         self.offsets, self.nodes = cluster_arrays(instance)
         k, n = instance.n_clusters, instance.n_nodes
         self.k = k
-        self.fwd, self.bwd = np.empty(k), np.empty(k)
+        self.mirror = mirrors(instance)
+        self.pre = np.empty((3, k))
         self.tmp = np.empty(k, dtype=np.int64)
         self.dist, self.pred = np.empty(n), np.empty(n, dtype=np.int64)
 
     def run(self, tour: np.ndarray) -> float:
         """Improve ``tour`` (int64, length k, starting at 0) in place; return its cost."""
-        return float(local_search_kernel(self.cost, self.offsets, self.nodes, self.cluster, tour, self.k,
-                                         self.fwd, self.bwd, self.tmp, self.dist, self.pred))
+        return float(local_search_kernel(self.cost, self.offsets, self.nodes, self.cluster, self.mirror, tour,
+                                         self.k, self.pre, self.tmp, self.dist, self.pred))
 
 
 def nearest_neighbour(instance: GTSPInstance) -> list[int]:
