@@ -47,6 +47,19 @@ def _names(text: str) -> list[str]:
 
 
 def add_parser(subparsers: Any) -> None:
+    """Register ``antpath sweep`` on the command's sub-parsers (see ``antpath.cli.SUBCOMMANDS``).
+
+    Examples
+    --------
+    >>> from antpath.cli import build_parser
+    >>> build_parser().parse_args(["sweep", "--param", "beta=1,7"]).param
+    ['beta=1,7']
+
+    Raises
+    ------
+    argparse.ArgumentError
+        When a sub-command of that name is already registered.
+    """
     p = subparsers.add_parser(
         "sweep", help="parameter study: a grid of colony-parameter values, heat maps per metric",
         description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -73,7 +86,20 @@ def add_parser(subparsers: Any) -> None:
 
 
 def command_line(args: argparse.Namespace, base: dict[str, Any]) -> str:
-    """The command that regenerates this sweep, options spelled out."""
+    """The command that regenerates this sweep, options spelled out.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> args = argparse.Namespace(maps=["demo20"], algorithms=["tiaco"], param=["beta=1,7"], seeds=5)
+    >>> command_line(args, {"iterations": 40})
+    'antpath sweep --maps demo20 --algorithms tiaco --param beta=1,7 --iterations 40 --seeds 5'
+
+    Raises
+    ------
+    AttributeError
+        When ``args`` lacks a sweep option.
+    """
     words = ["antpath", "sweep", "--maps", ",".join(args.maps), "--algorithms", ",".join(args.algorithms)]
     for axis in args.param:
         words += ["--param", axis]
@@ -86,6 +112,19 @@ def command_line(args: argparse.Namespace, base: dict[str, Any]) -> str:
 
 
 def run_sweep(args: argparse.Namespace) -> int:
+    """Run the sweep the parsed options describe, print its table; 0 when it ran.
+
+    Examples
+    --------
+    >>> from antpath.cli import main
+    >>> main(["sweep", "--maps", "demo20", "--param", "beta=1", "--seeds", "0"])
+    2
+
+    Raises
+    ------
+    InvalidParameter, OutputExists, CampaignError
+        Bad options or outputs (``main`` prints them as one line, exit 2).
+    """
     from ..experiments.sweep import METRICS, parse_axis, sweep, sweep_table
 
     if args.jobs < 1:

@@ -56,6 +56,19 @@ def _names(text: str) -> list[str]:
 
 
 def add_parser(subparsers: Any) -> None:
+    """Register ``antpath tune`` on the command's sub-parsers (see ``antpath.cli.SUBCOMMANDS``).
+
+    Examples
+    --------
+    >>> from antpath.cli import build_parser
+    >>> build_parser().parse_args(["tune", "--trials", "5"]).trials
+    5
+
+    Raises
+    ------
+    argparse.ArgumentError
+        When a sub-command of that name is already registered.
+    """
     p = subparsers.add_parser(
         "tune", help="tune a colony preset with optuna on training maps, test it on held-out maps",
         description=DESCRIPTION, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -85,7 +98,19 @@ def add_parser(subparsers: Any) -> None:
 
 
 def command_line(args: argparse.Namespace) -> str:
-    """The command that regenerates this study, options spelled out."""
+    """The command that regenerates this study, options spelled out.
+
+    Examples
+    --------
+    >>> from antpath.cli import build_parser
+    >>> command_line(build_parser().parse_args(["tune", "--trials", "20", "--test", "demo20"]))
+    'antpath tune --preset tiaco --trials 20 --test demo20 --train-seeds 4 --test-seeds 20 --budget 4000 --seed 0'
+
+    Raises
+    ------
+    AttributeError
+        When ``args`` lacks a tune option.
+    """
     words = ["antpath", "tune", "--preset", args.preset, "--trials", str(args.trials)]
     for name in ("train", "test", "presets"):
         if getattr(args, name):
@@ -96,6 +121,19 @@ def command_line(args: argparse.Namespace) -> str:
 
 
 def run_tune(args: argparse.Namespace) -> int:
+    """Run the study the parsed options describe, print the tuned configuration and verdict.
+
+    Examples
+    --------
+    >>> from antpath.cli import main
+    >>> main(["tune", "--trials", "0"])
+    2
+
+    Raises
+    ------
+    InvalidParameter, OutputExists, CampaignError
+        Bad options or outputs (``main`` prints them as one line, exit 2).
+    """
     from ..experiments.tune import headline, tune
 
     done = tune(args.train, args.test, preset=args.preset, trials=args.trials, train_seeds=args.train_seeds,

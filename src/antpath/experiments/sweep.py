@@ -40,7 +40,7 @@ import numpy as np
 from ..aco.config import ColonyConfig
 from ..aco.presets import PRESETS
 from ..errors import InvalidParameter, OutputExists
-from .campaign import CampaignSummary, RunSpec, load_cached, read_rows, run_campaign
+from .campaign import CampaignSummary, RunSpec, announce, load_cached, read_rows, run_campaign
 
 #: the paper's names for some colony parameters
 ALIASES = {"rho0": "rho", "lambda": "lam", "tau0": "initial_pheromone", "Q": "q", "nTa": "n_ta", "nTb": "n_tb"}
@@ -172,7 +172,18 @@ def grid_cells(axes: Sequence[Axis]) -> list[dict[str, Any]]:
 
 
 def cell_label(cell: Mapping[str, Any]) -> str:
-    """``beta=7;rho=0.6``: the cell's tag in the CSV (and part of each run's key)."""
+    """``beta=7;rho=0.6``: the cell's tag in the CSV (and part of each run's key).
+
+    Examples
+    --------
+    >>> cell_label({"beta": 7.0, "rho": 0.6})
+    'beta=7.0;rho=0.6'
+
+    Raises
+    ------
+    AttributeError
+        When ``cell`` is not a mapping.
+    """
     return ";".join(f"{k}={v}" for k, v in cell.items())
 
 
@@ -406,7 +417,18 @@ def _fmt(value: float, form: str) -> str:
 
 
 def markdown_table(header: Sequence[str], body: Sequence[Sequence[str]]) -> list[str]:
-    """A markdown table, as the reproduction report draws them."""
+    """A markdown table, as the reproduction report draws them.
+
+    Examples
+    --------
+    >>> markdown_table(["a", "b"], [["1", "2"]])
+    ['| a | b |', '|---|---|', '| 1 | 2 |']
+
+    Raises
+    ------
+    TypeError
+        When a cell is not text.
+    """
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     return lines + ["| " + " | ".join(row) + " |" for row in body]
 
@@ -450,7 +472,20 @@ class SweepResult:
 
 
 def write_figures(out: Path, summaries: Sequence[CellSummary], axes: Sequence[Axis]) -> list[Path]:
-    """One heat-map figure per metric (``sweep_METRIC.png``), a panel per map and preset."""
+    """One heat-map figure per metric (``sweep_METRIC.png``), a panel per map and preset.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> s = CellSummary("demo20", "tiaco", {"beta": 1.0}, 2, 2, 1, 0.0, 3.0, 5.0)
+    >>> [p.name for p in write_figures(pathlib.Path(tempfile.mkdtemp()), [s], [parse_axis("beta=1")])][:2]
+    ['sweep_share.png', 'sweep_gap.png']
+
+    Raises
+    ------
+    OutputExists
+        When a figure's file exists and antpath did not write it.
+    """
     from ..viz.sweep import heatmap_figure
     from .paper.report import map_label
 
@@ -468,7 +503,19 @@ def write_figures(out: Path, summaries: Sequence[CellSummary], axes: Sequence[Ax
 
 def render(command: str, summaries: Sequence[CellSummary], axes: Sequence[Axis], seeds: Sequence[int],
            figures: Sequence[Path]) -> str:
-    """The text of ``sweep.md``: how it was made, the figures, the table."""
+    """The text of ``sweep.md``: how it was made, the figures, the table.
+
+    Examples
+    --------
+    >>> s = CellSummary("demo20", "tiaco", {"beta": 1.0}, 2, 2, 1, 0.0, 3.0, 5.0)
+    >>> render("antpath sweep ...", [s], [parse_axis("beta=1")], [0, 1], []).splitlines()[0]
+    '# Parameter sweep'
+
+    Raises
+    ------
+    IndexError
+        When ``seeds`` is empty.
+    """
     lines = [
         "# Parameter sweep",
         "",
@@ -564,10 +611,12 @@ def sweep(
     for path in (csv_path, report_path):
         check_ours(path)
     campaign = run_campaign(specs, csv_path, jobs=jobs, scheduler=scheduler, resume=resume,
-                            overwrite=overwrite, progress=progress)
+                            overwrite=overwrite, progress=progress, label="sweep")
     keys = set(campaign.keys)  # this sweep's runs, not whatever else a resumed CSV holds
     rows = [r for r in read_rows(csv_path) if r["key"] in keys]
     summaries = ordered(summarize(rows, [a.field for a in axes]), maps, algorithms, axes)
+    if figures and len(axes) <= 2:
+        announce(f"drawing the sweep figures in {out}", progress)
     written = write_figures(out, summaries, axes) if figures and len(axes) <= 2 else []
     command = command or _command(maps, algorithms, axes, seeds)
     report_path.write_text(render(command, summaries, axes, seed_list, written), encoding="utf-8")

@@ -261,6 +261,18 @@ def split(train: Sequence[str], test: Sequence[str], maps_dir: Path) -> tuple[li
 
 # -- the objective --------------------------------------------------------------------
 def at_optimum(row: Mapping[str, str]) -> bool:
+    """Whether a CSV row's best length equals its exact optimum (within the tolerance).
+
+    Examples
+    --------
+    >>> at_optimum({"found": "True", "length": "10.0", "optimal_length": "10.0"})
+    True
+
+    Raises
+    ------
+    KeyError
+        When a found row has no ``optimal_length``.
+    """
     if row.get("found") != "True" or row.get("length", "") in ("", None):
         return False
     return float(row["length"]) <= float(row["optimal_length"]) * (1 + OPTIMUM_TOLERANCE)
@@ -332,7 +344,18 @@ def ant_choices(budget: int) -> list[int]:
 
 
 def with_budget(params: Mapping[str, Any], budget: int) -> dict[str, Any]:
-    """``params`` with iterations = budget // ants and Table 1's nTa, nTb proportions (1/4, 3/4)."""
+    """``params`` with iterations = budget // ants and Table 1's nTa, nTb proportions (1/4, 3/4).
+
+    Examples
+    --------
+    >>> with_budget({"ants": 40}, 4000)
+    {'ants': 40, 'iterations': 100, 'n_ta': 25, 'n_tb': 75}
+
+    Raises
+    ------
+    InvalidParameter
+        When the budget gives the colony no iteration.
+    """
     ants = int(params["ants"])
     iterations = budget // ants
     if iterations < 1:
@@ -346,7 +369,21 @@ TRIAL_COLUMNS = ("key", "trial", "problem", "map", "algorithm", "seed", "found",
 
 
 def trial_row(spec: RunSpec, result: Any) -> dict[str, Any]:
-    """One trial run as a row of ``trials.csv`` (the ``row_fn`` of the trial runs)."""
+    """One trial run as a row of ``trials.csv`` (the ``row_fn`` of the trial runs).
+
+    Examples
+    --------
+    >>> from antpath.experiments.campaign import execute
+    >>> spec = Problem("demo20", "demo20").spec("tiaco", 0, {"ants": 5, "iterations": 5}, {"trial": 0})
+    >>> row = execute(spec, trial_row)
+    >>> row["trial"], row["problem"], row["seed"]
+    (0, 'demo20', 0)
+
+    Raises
+    ------
+    KeyError
+        When the spec has no ``trial`` or ``problem`` tag.
+    """
     row = {"key": spec.key, "trial": spec.tag_dict["trial"], "problem": spec.tag_dict["problem"],
            "map": spec.map, "algorithm": spec.algorithm, "seed": spec.seed, "found": str(result.found),
            "length": repr(result.length) if result.found else "",
@@ -382,7 +419,20 @@ class _TrialProgress(Progress):
 
 
 def open_study(path: Path, seed: int, resume: bool) -> Any:
-    """The optuna study in the journal file ``path`` (TPE, seeded); resumed when asked."""
+    """The optuna study in the journal file ``path`` (TPE, seeded); resumed when asked.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> study = open_study(pathlib.Path(tempfile.mkdtemp()) / "study.journal", seed=0, resume=False)
+    >>> study.study_name, len(study.trials)
+    ('antpath-tune', 0)
+
+    Raises
+    ------
+    optuna.exceptions.DuplicatedStudyError
+        When the file holds a study and ``resume`` is False.
+    """
     import optuna
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
@@ -400,6 +450,19 @@ def open_study(path: Path, seed: int, resume: bool) -> Any:
 
 
 def completed(study: Any) -> list[Any]:
+    """The study's complete trials (a trial killed mid-run stays RUNNING and is not counted).
+
+    Examples
+    --------
+    >>> import optuna
+    >>> completed(optuna.create_study())
+    []
+
+    Raises
+    ------
+    AttributeError
+        When ``study`` is not an optuna study.
+    """
     import optuna
 
     return [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
@@ -412,17 +475,31 @@ def run_trials(study: Any, train: Sequence[Problem], *, preset: str, trials: int
 
     Only the training problems are run. ``record(trial_number, rows)`` (optional) sees
     every trial's rows as they are written. Returns the number of trials run now.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> study = open_study(folder / "study.journal", seed=0, resume=False)
+    >>> run_trials(study, [Problem("demo20", "demo20")], preset="tiaco", trials=2, seeds=[0], budget=40,
+    ...            trials_csv=folder / "trials.csv", progress=False)
+    2
+
+    Raises
+    ------
+    CampaignError
+        When ``trials_csv`` exists with another header.
     """
     left = max(0, trials - len(completed(study)))
     header = None
     if trials_csv.exists() and trials_csv.stat().st_size:
         trim_partial_line(trials_csv)  # a trial killed mid-write leaves half a line
-        header = read_header(trials_csv)
+        header = _read_header(trials_csv)
         if header != list(TRIAL_COLUMNS):
             raise CampaignError(f"{trials_csv}: not a trials file of antpath tune (its header differs)")
     writer = RowWriter(trials_csv, header)
     runner = TrialRunner(jobs)
-    bar = _TrialProgress(left, enabled=progress)
+    bar = _TrialProgress(left, enabled=progress, label="tune", unit="trials")
 
     def objective(trial: Any) -> float:
         params = suggest(trial, budget)
@@ -450,7 +527,7 @@ def run_trials(study: Any, train: Sequence[Problem], *, preset: str, trials: int
     return left
 
 
-def read_header(path: Path) -> list[str]:
+def _read_header(path: Path) -> list[str]:
     with open(path, encoding="utf-8") as f:
         return f.readline().rstrip("\n").split(",")
 
@@ -558,7 +635,20 @@ def _variants(rows: Sequence[Mapping[str, str]]) -> list[str]:
 
 
 def summary_tables(rows: Sequence[Mapping[str, str]], preset: str) -> list[str]:
-    """Pooled over the test problems, then one table per problem."""
+    """Pooled over the test problems, then one table per problem.
+
+    Examples
+    --------
+    >>> rows = [{"variant": "tuned", "problem": "p", "found": "True", "length": "10", "optimal_length": "10",
+    ...          "gap": "0", "first_best_iteration": "3", "seconds": "0.01"}]
+    >>> summary_tables(rows, "tiaco")[4]
+    '| tuned (tiaco + tuned.toml) | 0.0000 | 0.00 | 1/1 | 1/1 | 3 (3-3) | 10.0 |'
+
+    Raises
+    ------
+    KeyError
+        When a row lacks a column of the summary.
+    """
     def table(subset: Sequence[Mapping[str, str]]) -> list[str]:
         body = []
         for v in _variants(subset):
@@ -619,6 +709,18 @@ def verdicts(rows: Sequence[Mapping[str, str]]) -> list[Verdict]:
 
 
 def statistics_lines(tests: Sequence[Verdict]) -> list[str]:
+    """The statistics table of ``tune.md``, one row per test.
+
+    Examples
+    --------
+    >>> statistics_lines([])[0][:30]
+    '| tuned vs | test problem | ob'
+
+    Raises
+    ------
+    AttributeError
+        When a test has no result.
+    """
     header = ("tuned vs", "test problem", "objective median tuned", "objective median other", "p (one-sided)",
               "Holm p", "P(tuned lower)", "r", "verdict")
     body = [[t.comparator, t.problem, f"{t.result.median_x:.4f}", f"{t.result.median_y:.4f}",
@@ -669,7 +771,13 @@ def _prepare(out: Path, resume: bool, overwrite: bool) -> dict[str, Path]:
 def render(*, command: str, preset: str, train: Sequence[Problem], test: Sequence[Problem], done: TuneResult,
            budget: int, train_seeds: Sequence[int], test_seeds: Sequence[int],
            rows: Sequence[Mapping[str, str]]) -> str:
-    """The text of ``tune.md``."""
+    """The text of ``tune.md`` (see :func:`tune` for an end-to-end example).
+
+    Raises
+    ------
+    KeyError
+        When ``preset`` is not a preset.
+    """
     base = PRESETS[preset]
     changed = [[k, f"{v:.4g}" if isinstance(v, float) else str(v), str(getattr(base, k))]
                for k, v in done.params.items()]
@@ -701,7 +809,18 @@ def render(*, command: str, preset: str, train: Sequence[Problem], test: Sequenc
 
 
 def headline(tests: Sequence[Verdict], preset: str, rows: Sequence[Mapping[str, str]]) -> str:
-    """One sentence: does tuned beat the preset's Table 1 on the pooled test problems?"""
+    """One sentence: does tuned beat the preset's Table 1 on the pooled test problems?
+
+    Examples
+    --------
+    >>> headline([], "tiaco", [])
+    '(no tiaco runs on the test problems to compare with)'
+
+    Raises
+    ------
+    KeyError
+        When a row has no ``variant``.
+    """
     def mean(variant: str) -> float:
         return float(np.mean([objective_term(r) for r in rows if r["variant"] == variant] or [math.nan]))
 
