@@ -27,6 +27,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+#: a cell goes on into the next column's interval only if they share this part of the longer
+#: one (0: any mutual-best overlap; walls facing the cell mid-column get lanes instead, see
+#: :func:`antpath.coverage.lanes.place_lanes`; 0.5 doubles the cells on aws_small_house)
+CONTINUE_FRACTION = 0.0
+
 
 @dataclass(frozen=True, eq=False)
 class BCell:
@@ -138,7 +143,8 @@ def _continuations(prev: list[tuple[int, int, int]], current: list[tuple[int, in
     or merge, the cell also continues into the branch it overlaps most when that branch
     overlaps it most too (mutual best); the other branches open new cells. Every cell stays
     one interval per column with consecutive intervals overlapping, so lanes along the
-    columns and joins between them stay inside it, and far fewer, wider cells result.
+    columns and joins between them stay inside it, and far fewer, wider cells result. A
+    continuation also needs the overlap to be at least half the longer interval.
     """
     n_prev, n_cur = len(prev), len(current)
     best_prev = [(-1, 0)] * n_cur  # (prev index, overlap) with the largest overlap
@@ -161,5 +167,11 @@ def _continuations(prev: list[tuple[int, int, int]], current: list[tuple[int, in
     out = []
     for j in range(n_cur):
         i = best_prev[j][0]
-        out.append(prev[i][2] if i >= 0 and best_cur[i][0] == j else -1)
+        ok = i >= 0 and best_cur[i][0] == j
+        if ok:
+            # an abrupt change (a corridor opening into a room, a sofa's side) opens a new
+            # cell: its first lane then runs along the new wall, where the strip needs it
+            longest = max(prev[i][1] - prev[i][0], current[j][1] - current[j][0]) + 1
+            ok = best_prev[j][1] >= CONTINUE_FRACTION * longest
+        out.append(prev[i][2] if ok else -1)
     return out

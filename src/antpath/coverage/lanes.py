@@ -70,6 +70,13 @@ class Variant:
     down: bool
 
 
+#: a hook goes out only as far as each step brings this many strip cells within reach (on
+#: average, counted from the lane end)
+HOOK_GAIN = 1.0
+
+#: a wall facing a cell mid-column gets its own lane when it is this many swaths long
+FACE_TOOL_WIDTHS = 2
+
 VARIANTS = (Variant(False, True), Variant(False, False), Variant(True, True), Variant(True, False))
 
 
@@ -117,15 +124,53 @@ def place_lanes(cell: BCell, reach: np.ndarray, radius: float, spacing: int,
     last = cell.c1 - (inset if right_shared else 0)
     if first > last:
         if not left_shared:
-            cols = [cell.c0]
+            first = last = cell.c0
         elif not right_shared:
-            cols = [cell.c1]
+            first = last = cell.c1
         else:
-            cols = [(cell.c0 + cell.c1) // 2]
-    else:
-        n = math.ceil((last - first) / spacing) + 1
-        cols = sorted({int(round(x)) for x in np.linspace(first, last, n)})
-    return CellLanes(cell, tuple(cols), reach, sweepable, float(radius))
+            first = last = (cell.c0 + cell.c1) // 2
+    fixed = sorted({first, last, *(c for c in _faces(cell, reach, sweepable, inset) if first < c < last)})
+    cols: set[int] = set()
+    for a, b in zip(fixed, fixed[1:] + fixed[-1:]):
+        n = max(1, math.ceil((b - a) / spacing)) + 1
+        cols.update(int(round(x)) for x in np.linspace(a, b, n))
+    return CellLanes(cell, tuple(sorted(cols)), reach, sweepable, float(radius))
+
+
+def _faces(cell: BCell, reach: np.ndarray, sweepable: np.ndarray | None, inset: int) -> list[int]:
+    """Columns where a wall faces the cell away from its lane ends (an obstacle's side that the
+    continuing cell meets at a split or merge): only a lane on that very column reaches the
+    strip beside it, so one is placed there. Walls at a column's ends are walked by the joins
+    and hooks instead."""
+    if sweepable is None:
+        return []
+    min_face = FACE_TOOL_WIDTHS * (2 * inset + 1)
+    out = []
+    for col in range(cell.c0, cell.c1 + 1):
+        top, bottom = cell.top(col), cell.bottom(col)
+        if bottom - top < 2:
+            continue
+        for beside in (col - 1, col + 1):
+            if not 0 <= beside < reach.shape[1]:
+                continue
+            inner = slice(top + 1, bottom)
+            # a wall block strictly inside the interval, with sweepable strip behind it
+            wall = ~reach[inner, beside]
+            if not wall.any():
+                continue
+            runs = np.flatnonzero(np.diff(np.concatenate([[0], wall.astype(np.int8), [0]])))
+            starts, stops = runs[::2], runs[1::2]
+            strip = sweepable[inner, beside]
+            touching_top = reach[top, beside]
+            touching_bottom = reach[bottom, beside]
+            for a, b in zip(starts, stops):
+                at_end = (a == 0 and not touching_top) or (b == len(wall) and not touching_bottom)
+                if not at_end and b - a >= min_face and strip[a:b].any():
+                    out.append(col)
+                    break
+            if out and out[-1] == col:
+                break
+    return out
 
 
 def _shared(cell: BCell, reach: np.ndarray, col: int, beside: int) -> bool:
@@ -201,7 +246,7 @@ def sweep_path(lanes: CellLanes, variant: Variant) -> tuple[np.ndarray, list[tup
         if i == n - 1:
             _hook(parts, lanes, end_side, col, next_mid)
         else:
-            parts.append(("transit", boundary_walk(cell, end_side, col, cols[i + 1])))
+            parts.append(("transit", _join_lanes(lanes, end_side, col, cols[i + 1])))
         down = not down
     return _join(parts)
 
@@ -224,39 +269,106 @@ def _hook(parts: list, lanes: CellLanes, side: str, col: int, to_col: int) -> No
     lo, hi = sorted((col, to_col))
     cols = np.arange(lo, hi + 1)
     rows = (cell.lo if side == "top" else cell.hi)[cols - cell.c0]
+    # no wall beyond the boundary there (reachable cells of another room): nothing to clean
     beyond = rows - 1 if side == "top" else rows + 1
     inside = (beyond >= 0) & (beyond < lanes.reach.shape[0])
     walled = ~inside | ~lanes.reach[np.clip(beyond, 0, lanes.reach.shape[0] - 1), cols]
     if not walled.any():
         return
     out = boundary_walk(cell, side, col, to_col)
-    out = out[:_hook_reach(lanes, side, out, cols, rows) + 1]
+    out = out[:_hook_reach(lanes, col, out) + 1]
     if len(out) > 1:
         parts.append(("transit", np.concatenate([out, out[-2::-1]])))
 
 
-def _hook_reach(lanes: CellLanes, side: str, walk: np.ndarray, cols: np.ndarray, rows: np.ndarray) -> int:
-    """How far along ``walk`` the hook must go so every sweepable cell beyond the boundary in
-    its columns lies within r of it (the cells its lane end already reaches need nothing)."""
+def _hook_reach(lanes: CellLanes, col: int, walk: np.ndarray) -> int:
+    """How far along ``walk`` the hook must go: every sweepable, non-reachable cell within r
+    of the whole walk but not within r of the lane itself must come within r of the part
+    walked (so the strip beside a wall across the lanes, or beside a step of the boundary,
+    is cleaned, and the hook stops where nothing is left)."""
     if lanes.sweepable is None:
         return len(walk) - 1
-    depth = math.floor(lanes.radius + 1e-9)
-    sign = -1 if side == "top" else 1
-    j = np.arange(1, depth + 1)
-    qr = (rows[:, None] + sign * j[None, :]).ravel()
-    qc = np.repeat(cols, depth)
+    reach = math.floor(lanes.radius + 1e-9)
     h, w = lanes.sweepable.shape
-    ok = (qr >= 0) & (qr < h)
-    qr, qc = qr[ok], qc[ok]
-    keep = lanes.sweepable[qr, qc] & ~lanes.reach[qr, qc]
-    if not keep.any():
+    r0, r1 = max(0, walk[:, 0].min() - reach), min(h, walk[:, 0].max() + reach + 1)
+    c0, c1 = max(0, walk[:, 1].min() - reach), min(w, walk[:, 1].max() + reach + 1)
+    strip = lanes.sweepable[r0:r1, c0:c1] & ~lanes.reach[r0:r1, c0:c1]
+    qr, qc = np.nonzero(strip)
+    if not len(qr):
         return 0
-    q = np.column_stack([qr[keep], qc[keep]])
-    d2 = ((q[:, None, :] - walk[None, :, :]) ** 2).sum(-1)
-    near = d2 <= lanes.radius ** 2 + 1e-9
-    # first walk point reaching each strip cell (the last one when none does)
-    first = np.where(near.any(1), near.argmax(1), len(walk) - 1)
-    return int(first.max())
+    q = np.column_stack([qr + r0, qc + c0])
+    r2 = lanes.radius ** 2 + 1e-9
+    near = ((q[:, None, :] - walk[None, :, :]) ** 2).sum(-1) <= r2
+    cell = lanes.cell
+    top, bottom = cell.top(col), cell.bottom(col)
+    on_lane = (q[:, 1] - col) ** 2 + (np.clip(q[:, 0], top, bottom) - q[:, 0]) ** 2 <= r2
+    need = near.any(1) & ~on_lane
+    if not need.any():
+        return 0
+    first = near[need].argmax(1)  # the first walk point reaching each needed cell
+    # the shortest hook that still pays: each step out must bring HOOK_GAIN strip cells
+    order = np.sort(first)
+    gained = np.arange(1, len(order) + 1)
+    pays = gained >= HOOK_GAIN * order
+    return int(order[np.flatnonzero(pays)[-1]]) if pays.any() else 0
+
+
+def _join_lanes(lanes: CellLanes, side: str, a: int, b: int) -> np.ndarray:
+    """From the end of lane ``a`` to the start of lane ``b``: along the boundary, unless a
+    direct walk (keeping its row as long as the cell allows) reaches every sweepable cell
+    the boundary walk would, lanes ``a`` and ``b`` aside: then the direct one."""
+    walk = boundary_walk(lanes.cell, side, a, b)
+    if lanes.sweepable is None or len(walk) <= abs(b - a) + 1:
+        return walk
+    direct = direct_walk(lanes.cell, walk[0], walk[-1])
+    if len(direct) >= len(walk):
+        return walk
+    reach = math.floor(lanes.radius + 1e-9)
+    h, w = lanes.sweepable.shape
+    r0, r1 = max(0, walk[:, 0].min() - reach), min(h, walk[:, 0].max() + reach + 1)
+    c0, c1 = max(0, min(a, b) - reach), min(w, max(a, b) + reach + 1)
+    qr, qc = np.nonzero(lanes.sweepable[r0:r1, c0:c1])
+    q = np.column_stack([qr + r0, qc + c0])
+    r2 = lanes.radius ** 2 + 1e-9
+
+    def near(points: np.ndarray) -> np.ndarray:
+        return (((q[:, None, :] - points[None, :, :]) ** 2).sum(-1) <= r2).any(1)
+
+    cell = lanes.cell
+    on_lanes = np.zeros(len(q), bool)
+    for col in (a, b):
+        top, bottom = cell.top(col), cell.bottom(col)
+        on_lanes |= (q[:, 1] - col) ** 2 + (np.clip(q[:, 0], top, bottom) - q[:, 0]) ** 2 <= r2
+    need = near(walk) & ~on_lanes
+    return direct if not need.any() or near(direct)[need].all() else walk
+
+
+def direct_walk(cell: BCell, start, end) -> np.ndarray:
+    """A 4-connected walk inside ``cell`` from ``start`` to ``end`` (row, col) that keeps its
+    row while the next column allows, then moves to the end's row.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath.coverage.decomposition import BCell
+    >>> cell = BCell(1, 0, 2, np.array([0, 2, 0]), np.array([3, 3, 3]))
+    >>> direct_walk(cell, (3, 0), (3, 2)).tolist()
+    [[3, 0], [3, 1], [3, 2]]
+    """
+    row, col = int(start[0]), int(start[1])
+    to_col, target = int(end[1]), int(end[0])
+    step = 1 if to_col >= col else -1
+    out = [(row, col)]
+    for c in range(col, to_col, step):
+        k, k2 = c - cell.c0, c + step - cell.c0
+        low = max(int(cell.lo[k]), int(cell.lo[k2]))
+        high = min(int(cell.hi[k]), int(cell.hi[k2]))
+        cross = min(max(row, low), high)
+        out.extend((r, c) for r in _between(row, cross))
+        out.append((cross, c + step))
+        row = cross
+    out.extend((r, to_col) for r in _between(row, target))
+    return np.array(out, dtype=np.int64).reshape(-1, 2)
 
 
 def boundary_walk(cell: BCell, side: str, from_col: int, to_col: int) -> np.ndarray:

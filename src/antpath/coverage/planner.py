@@ -35,8 +35,8 @@ from . import order as _order_pkg  # noqa: F401  (the package must import before
 from .assemble import PathBuilder, RoomSweep, bad_steps
 from .decomposition import boustrophedon
 from .edges import perimeter
-from .evaluate import evaluate, path_length_cells
-from .lanes import lane_spacing, place_lanes
+from .evaluate import evaluate, path_length_cells, rotations
+from .lanes import VARIANTS, lane_spacing, place_lanes, sweep_path
 from .order.instance import GTSPInstance, OrderResult
 from .result import CoverResult
 from .rooms import segment_rooms
@@ -80,7 +80,8 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     rooms : "auto", "none", labels path or int array
     sweep_angle : "auto", 0 or 90
         Lane direction per room (0 = along x, 90 = along y); ``auto`` picks per room the one
-        with the smaller estimated sweep time (lane length / speed + one half turn per lane).
+        whose cells, each swept one way, take less time (length / speed + rotation / turn
+        speed of lanes, joins and hooks).
     edges : bool
         Perimeter pass around each room first.
     order : "aco", "nn2opt", "yardstick" or "best"
@@ -228,9 +229,12 @@ def _sweeps(space, labels, angles, spacing, speed, turn_speed, clock) -> tuple[l
             with clock("lanes"):
                 frame, strip = (reach.T, sweepable.T) if transposed else (reach, sweepable)
                 lanes = [place_lanes(c, frame, space.radius, spacing, strip) for c in dec.cells]
-                n_lanes = sum(cl.n_lanes for cl in lanes)
-                # estimated sweep time: lanes driven straight, a half turn at every lane end
-                estimate = sum(cl.lane_cells() for cl in lanes) * res / speed + n_lanes * math.pi / turn_speed
+                # estimated sweep time of the cells swept one way (lanes, joins and hooks):
+                # walls across the lanes cost hooks, so this prefers lanes along the long walls
+                estimate = 0.0
+                for cl in lanes:
+                    pts, _ = sweep_path(cl, VARIANTS[0])
+                    estimate += path_length_cells(pts) * res / speed + rotations(pts)[1] / turn_speed
             if best is None or estimate < best[0] - 1e-9:
                 best = (estimate, RoomSweep(room, (box[0].start, box[1].start), transposed, lanes, mask, angle), dec)
         _, sweep, dec = best
