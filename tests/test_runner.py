@@ -154,17 +154,69 @@ def test_sigkill_then_resume_loses_and_duplicates_nothing(tmp_path, jobs):
     assert all(r["found"] == "True" and r["best_so_far"].endswith("]") for r in rows)
 
 
-def test_progress_bar_text():
-    stream = io.StringIO()
-    bar = Progress(4, stream=stream, enabled=True)
+class Clock:
+    """A clock the test moves by hand (seconds)."""
+
+    def __init__(self) -> None:
+        self.now = 0.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def test_progress_off_a_terminal_writes_a_line_every_interval():
+    stream, clock = io.StringIO(), Clock()
+    bar = Progress(10, stream=stream, label="bench", interval=5.0, clock=clock)  # enabled by default
+    for _ in range(10):
+        clock.now += 2.0  # one run every 2 s: a line at 6 s (3 runs), 12 s, 18 s
+        bar.advance()
+    bar.close()
+    lines = stream.getvalue().splitlines()
+    assert lines == [
+        "bench: 3/10 runs, 0.50 runs/s, 0:06 elapsed, 0:14 left",
+        "bench: 6/10 runs, 0.50 runs/s, 0:12 elapsed, 0:08 left",
+        "bench: 9/10 runs, 0.50 runs/s, 0:18 elapsed, 0:02 left",
+        "bench: 10/10 runs done in 0:20",
+    ]
+
+
+def test_progress_is_quiet_when_short_or_disabled():
+    short, clock = io.StringIO(), Clock()
+    bar = Progress(4, stream=short, clock=clock)
+    for _ in range(4):
+        clock.now += 1.0  # 4 s in all: under the 5 s interval
+        bar.advance()
+    bar.close()
+    assert short.getvalue() == ""
+    off = io.StringIO()
+    bar = Progress(4, stream=off, enabled=False, interval=0.0)
+    bar.advance()
+    bar.close()
+    assert off.getvalue() == ""
+
+
+class Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_on_a_terminal_is_a_labelled_bar():
+    stream = Terminal()
+    bar = Progress(4, stream=stream, label="reproduce: ablation", unit="runs")
     for _ in range(4):
         bar.advance()
     bar.close()
-    last = stream.getvalue().strip().splitlines()[-1]
-    assert "4/4 runs" in last and "elapsed" in last and "left" in last
-    quiet = io.StringIO()
-    Progress(4, stream=quiet).advance()  # not a terminal, not asked for: silent
-    assert quiet.getvalue() == ""
+    last = stream.getvalue().replace("\r", "\n").strip().splitlines()[-1]
+    assert last.startswith("reproduce: ablation:") and "4/4" in last and "runs/s" in last
+
+
+def test_campaign_progress_carries_its_label(tmp_path, monkeypatch):
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    specs = small_specs(2)
+    run_campaign(specs, tmp_path / "runs.csv", label="demo campaign")
+    last = terminal.getvalue().replace("\r", "\n").strip().splitlines()[-1]
+    assert last.startswith("demo campaign:") and f"{len(specs)}/{len(specs)}" in last
 
 
 def test_missing_dask_is_one_clear_error(tmp_path, monkeypatch):

@@ -129,7 +129,7 @@ def run_bench(args: argparse.Namespace) -> int:
     out = Path(args.out)
     csv_path = out / "bench.csv"
     summary = run_campaign(specs, csv_path, jobs=args.jobs, scheduler=args.scheduler, resume=args.resume,
-                           overwrite=args.overwrite, row_fn=bench_row)
+                           overwrite=args.overwrite, row_fn=bench_row, label="bench")
     # the report covers this command's runs, not whatever else an older campaign left in the CSV
     keys = set(summary.keys)
     rows = [r for r in read_rows(csv_path) if r["key"] in keys]

@@ -356,42 +356,123 @@ def _clock(seconds: float) -> str:
 
 
 class Progress:
-    """A one-line text progress bar: runs done/total, elapsed, estimated time left."""
+    """Progress of a long loop on stderr: a labelled bar on a terminal, plain lines elsewhere.
 
-    def __init__(self, total: int, stream: TextIO | None = None, enabled: bool | None = None) -> None:
+    On a terminal it is a tqdm bar (label, done/total, rate, elapsed and time left). When
+    the stream is not a terminal (a log file, a pipe, a batch job) it writes a plain line
+    -- ``label: done/total unit, rate, elapsed, left`` -- at most every ``interval``
+    seconds, and a last one at :meth:`close` if it wrote any, so a short loop stays quiet
+    and a long one leaves a readable record. ``enabled=None`` (the default) means on.
+
+    Parameters
+    ----------
+    total : int
+        Items to do.
+    stream : text stream, optional
+        Where to write (default ``sys.stderr``).
+    enabled : bool, optional
+        False writes nothing; None or True writes (bar or lines, as the stream allows).
+    label : str
+        What the loop is (``"reproduce: main runs"``); starts every line.
+    unit : str
+        What is counted (``"runs"``, ``"trials"``).
+    interval : float
+        Seconds between two plain lines (non-terminal streams).
+    clock : callable
+        Monotonic seconds (``time.monotonic``; tests pass their own).
+
+    Examples
+    --------
+    >>> import io
+    >>> log = io.StringIO()
+    >>> bar = Progress(2, stream=log, label="demo", interval=0.0, clock=iter([0.0, 1.0, 2.0, 2.0]).__next__)
+    >>> bar.advance(); bar.advance(); bar.close()
+    >>> print(log.getvalue(), end="")
+    demo: 1/2 runs, 1.00 runs/s, 0:01 elapsed, 0:01 left
+    demo: 2/2 runs, 1.00 runs/s, 0:02 elapsed, 0:00 left
+    demo: 2/2 runs done in 0:02
+
+    Raises
+    ------
+    ValueError
+        A negative ``total`` or ``interval``.
+    """
+
+    def __init__(self, total: int, stream: TextIO | None = None, enabled: bool | None = None, *,
+                 label: str = "runs", unit: str = "runs", interval: float = 5.0,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        if total < 0 or interval < 0:
+            raise ValueError(f"total and interval must be >= 0, got {total} and {interval}")
         self.stream = sys.stderr if stream is None else stream
-        tty = hasattr(self.stream, "isatty") and self.stream.isatty()
-        self.enabled = tty if enabled is None else enabled
-        self.tty = tty
-        self.total = total
+        self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.enabled = True if enabled is None else bool(enabled)
+        self.total, self.label, self.unit, self.interval, self.clock = total, label, unit, interval, clock
         self.done = 0
-        self.t0 = time.monotonic()
-        self._last = -math.inf
+        self.t0 = self._last = self._now = clock()
+        self._wrote = False
+        self._bar = None
+        if self.enabled and self.tty:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=total, desc=label, unit=" " + unit, file=self.stream, mininterval=0.2,
+                             dynamic_ncols=True, leave=True)
 
     def line(self) -> str:
-        elapsed = time.monotonic() - self.t0
-        fraction = self.done / self.total if self.total else 1.0
-        width = 24
-        bar = "#" * int(width * fraction) + "-" * (width - int(width * fraction))
-        left = "?" if self.done == 0 else _clock(elapsed / self.done * (self.total - self.done))
-        return f"[{bar}] {self.done}/{self.total} runs, {_clock(elapsed)} elapsed, {left} left"
+        """The plain progress line: label, done/total, rate, elapsed, estimated time left (as of the last advance)."""
+        elapsed = self._now - self.t0
+        rate = self.done / elapsed if elapsed > 0 else 0.0
+        left = "?" if self.done == 0 or rate == 0 else _clock((self.total - self.done) / rate)
+        return (f"{self.label}: {self.done}/{self.total} {self.unit}, {rate:.2f} {self.unit}/s, "
+                f"{_clock(elapsed)} elapsed, {left} left")
 
     def advance(self, n: int = 1) -> None:
+        """``n`` more items done: update the bar, or write a line if ``interval`` has passed."""
         self.done += n
         if not self.enabled:
             return
-        now = time.monotonic()
-        # a terminal redraws often; a log file gets a line a second at most
-        if self.done < self.total and now - self._last < (0.1 if self.tty else 1.0):
+        if self._bar is not None:
+            self._bar.update(n)
             return
-        self._last = now
-        self.stream.write(("\r" + self.line()) if self.tty else self.line() + "\n")
+        self._now = self.clock()
+        if self._now - self._last >= self.interval:
+            self._last = self._now
+            self._write(self.line())
+
+    def _write(self, text: str) -> None:
+        self.stream.write(text + "\n")
         self.stream.flush()
+        self._wrote = True
 
     def close(self) -> None:
-        if self.enabled and self.tty:
-            self.stream.write("\n")
-            self.stream.flush()
+        """End the bar (a terminal) or, if any line was written, write the total and the time taken."""
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
+        elif self.enabled and self._wrote:
+            self._write(f"{self.label}: {self.done}/{self.total} {self.unit} done in {_clock(self.clock() - self.t0)}")
+
+
+def announce(message: str, enabled: bool | None = None, stream: TextIO | None = None) -> None:
+    """One line on stderr about a slow step that has no bar (``drawing figures ...``), unless disabled.
+
+    Examples
+    --------
+    >>> import io
+    >>> log = io.StringIO()
+    >>> announce("drawing 3 figures in out/", stream=log)
+    >>> log.getvalue()
+    'antpath: drawing 3 figures in out/\\n'
+
+    Raises
+    ------
+    OSError
+        The stream cannot be written.
+    """
+    if enabled is False:
+        return
+    stream = sys.stderr if stream is None else stream
+    stream.write(f"antpath: {message}\n")
+    stream.flush()
 
 
 # -- executors ------------------------------------------------------------------------
@@ -653,6 +734,7 @@ def run_campaign(
     overwrite: bool = False,
     progress: bool | None = None,
     row_fn: RowFn = result_row,
+    label: str = "runs",
 ) -> CampaignSummary:
     """Run every spec and append one row per run to ``csv_path``.
 
@@ -676,10 +758,13 @@ def run_campaign(
         Replace an existing CSV. Without ``resume`` or ``overwrite`` an existing CSV is
         an error: results are never destroyed silently.
     progress : bool, optional
-        Progress bar on stderr; None (default) shows it only when stderr is a terminal.
+        Progress on stderr (:class:`Progress`): a bar on a terminal, else a line every
+        few seconds; None (default) shows it, False hides it.
     row_fn : callable
         ``row_fn(spec, result) -> dict`` (a module-level function, so workers can
         unpickle it); every row must have the columns of the first.
+    label : str
+        What the progress lines call this campaign (``"bench"``, ``"reproduce: ablation"``).
 
     Returns
     -------
@@ -702,18 +787,18 @@ def run_campaign(
     if isinstance(scheduler, str):  # a Client object means dask is there
         _require_dask()
     with hold_folder(path.parent):
-        return _run_held(specs, path, jobs, scheduler, resume, overwrite, progress, row_fn)
+        return _run_held(specs, path, jobs, scheduler, resume, overwrite, progress, row_fn, label)
 
 
 def _run_held(specs: list[RunSpec], path: Path, jobs: int, scheduler: Any, resume: bool, overwrite: bool,
-              progress: bool | None, row_fn: RowFn) -> CampaignSummary:
+              progress: bool | None, row_fn: RowFn, label: str = "runs") -> CampaignSummary:
     """The body of :func:`run_campaign`, with the output folder held."""
     header, done_keys, trimmed = _prepare(path, resume, overwrite)
     todo = [s for s in specs if s.key not in done_keys]
     if scheduler is None and todo:
         jobs = clamp_jobs(jobs, len(todo))
     t0 = time.monotonic()
-    bar = Progress(len(todo), enabled=progress)
+    bar = Progress(len(todo), enabled=progress, label=label)
     writer = RowWriter(path, header)
     ran = 0
     try:

@@ -26,7 +26,7 @@ from ...aco.config import STAGE2_READINGS
 from ...aco.presets import PRESETS, TIACO_IMPROVEMENTS
 from ...errors import CampaignError, InvalidParameter
 from ...result import PlanResult
-from ..campaign import CampaignSummary, RunSpec, load_cached, plan_spec, read_rows, run_campaign
+from ..campaign import CampaignSummary, RunSpec, announce, load_cached, plan_spec, read_rows, run_campaign
 from . import report
 
 #: the paper-equivalent public grids (the only ones whose optima equal the paper's)
@@ -132,7 +132,8 @@ def reproduce(
     ablation = ablation_specs(maps, seed_list, ablation_variants(quick))
     runs_csv, ablation_csv = out / "runs.csv", out / "ablation.csv"
     options = dict(jobs=jobs, scheduler=scheduler, resume=resume, overwrite=overwrite, progress=progress)
-    campaigns = [run_campaign(main, runs_csv, **options), run_campaign(ablation, ablation_csv, **options)]
+    campaigns = [run_campaign(main, runs_csv, label="reproduce: main runs", **options),
+                 run_campaign(ablation, ablation_csv, label="reproduce: ablation", **options)]
 
     # only this invocation's keys: a resumed CSV may hold runs of other settings
     wanted = {s.key: s for s in main}
@@ -143,6 +144,7 @@ def reproduce(
 
     written: dict[str, dict[str, str]] = {}
     if figures:
+        announce(f"drawing the figures of {len(maps)} map(s) in {out}", progress)
         for (m,), rows in report.group(main_rows, "map").items():
             replays = {}
             for (algorithm,), algorithm_rows in report.group(rows, "algorithm").items():
