@@ -387,7 +387,7 @@ def test_colony_run_too_large_for_memory_is_refused(capsys, monkeypatch, open_30
     _tiny_machine(monkeypatch, 8)
     code, out, err = run_cli(capsys, [str(open_300), "--algorithm", COLONY[0], "--seed", "1"])
     line = assert_one_line_error(code, out, err, ["needs about", "90000 cells", "GiB"])
-    assert "the machine has" in line
+    assert "a run may use at most" in line and "80 % of the machine's" in line  # the limit it applies
     with pytest.raises(MapTooLarge):
         antpath.plan(GridMap(np.zeros((300, 300), dtype=bool)), algorithm=COLONY[0], seed=1)
 
@@ -395,7 +395,7 @@ def test_colony_run_too_large_for_memory_is_refused(capsys, monkeypatch, open_30
 def test_exact_planner_too_large_for_memory_is_refused(capsys, monkeypatch, open_300):
     _tiny_machine(monkeypatch, 8)
     code, out, err = run_cli(capsys, [str(open_300), "--algorithm", "astar"])
-    assert_one_line_error(code, out, err, ["90000 cells"])
+    assert_one_line_error(code, out, err, ["90000 cells", "astar", "330 bytes per cell", "80 % of the machine's"])
 
 
 def test_colony_memory_guard_comes_before_the_exact_planner(monkeypatch):

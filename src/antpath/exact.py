@@ -23,20 +23,32 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
 
 from .grid import Cell, GridMap
-from .memory import gib, require
+from .memory import budget_share, gib, require
 from .metrics import count_turns, octile, path_length
 from .result import PlanResult
 
-#: peak bytes per cell of an exact plan: the neighbour table, the sparse graph scipy
-#: builds from it and Dijkstra's arrays (measured 284 on a 512x512 map, docs/errors.md)
-BYTES_PER_CELL = 300
+#: peak bytes per cell of an exact plan, by planner: the neighbour table, and for Dijkstra
+#: the sparse graph scipy builds from it and its arrays, for A* its dicts and heap. Measured
+#: by ``benchmarks/exact_memory.py`` (peak resident size on a 2000x2000 open map, in a fresh
+#: process): Dijkstra 456, A* 310 when it explores every cell (132 corner to corner on the
+#: open map); about 5 % added. docs/errors.md has the table.
+BYTES_PER_CELL = {"dijkstra": 480, "astar": 330}
 
 
-def check_memory(n_cells: int) -> None:
-    """Refuse up front an exact plan the machine cannot hold (MapTooLarge, naming the size)."""
-    require(n_cells * BYTES_PER_CELL, lambda need, budget: (
-        f"the exact planner needs about {gib(need)} for {n_cells} cells ({BYTES_PER_CELL} bytes per cell) "
-        f"but {gib(budget)} is available; use a smaller map"))
+def check_memory(n_cells: int, planner: str = "dijkstra") -> None:
+    """Refuse up front an exact plan the machine cannot hold (MapTooLarge, naming the size).
+
+    >>> check_memory(100, "astar")  # fits: nothing happens
+
+    Raises
+    ------
+    MapTooLarge
+        When ``n_cells`` times the planner's bytes per cell exceed the memory budget.
+    """
+    per_cell = BYTES_PER_CELL[planner]
+    require(n_cells * per_cell, lambda need, budget: (
+        f"the exact planner ({planner}) needs about {gib(need)} for {n_cells} cells ({per_cell} bytes per cell) "
+        f"but {gib(budget)} is available ({budget_share()}); use a smaller map"))
 
 
 def _graph(grid: GridMap, connectivity: int, corner_cutting: bool) -> csr_matrix:

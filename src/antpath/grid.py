@@ -23,6 +23,7 @@ Examples
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -67,19 +68,27 @@ class GridMap:
     ----------
     blocked : bool array (rows, cols)
         True where a cell is (even partly) covered by an obstacle.
-    resolution : float
-        Metres per cell (default 1: lengths are then in cells, as in the paper).
+    resolution : float, optional
+        Metres per cell. None (the default) means the map declares none: lengths are in
+        cells (1 m per cell, as in the paper) and a radius in metres is refused.
     origin : (x, y) in metres
         World position of the lower-left corner of the map, as ROS map_server gives it.
     name : str
         Where the map came from (file name or bundled name), for reports.
+    resolution_declared : bool, optional
+        Whether ``resolution`` is a real scale (True when one is given); copies pass it on.
+    unknown : bool array (rows, cols), optional
+        Cells the map source marks unknown (a ROS map's grey band), for figures only:
+        planning reads ``blocked`` alone, and equality ignores this mask. Stored read-only.
     """
 
     blocked: np.ndarray
-    resolution: float = 1.0
+    resolution: float | None = None
     origin: tuple[float, float] = (0.0, 0.0)
     name: str = ""
     _cache: dict = field(default_factory=dict, repr=False, compare=False)
+    resolution_declared: bool | None = field(default=None, repr=False, compare=False)
+    unknown: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         try:
@@ -99,11 +108,19 @@ class GridMap:
         blocked = np.array(blocked, dtype=bool, copy=True)
         blocked.setflags(write=False)
         object.__setattr__(self, "blocked", blocked)
-        res = _number(self.resolution, "resolution")
+        declared = self.resolution is not None if self.resolution_declared is None else bool(self.resolution_declared)
+        res = 1.0 if self.resolution is None else _number(self.resolution, "resolution")
         if not math.isfinite(res) or res <= 0:
             raise InvalidParameter(f"resolution must be a positive number of metres per cell, got {self.resolution}")
         object.__setattr__(self, "resolution", res)
+        object.__setattr__(self, "resolution_declared", declared)
         object.__setattr__(self, "origin", (float(self.origin[0]), float(self.origin[1])))
+        if self.unknown is not None:
+            unknown = np.array(self.unknown, dtype=bool, copy=True)
+            if unknown.shape != blocked.shape:
+                raise InvalidMap(f"the unknown mask is {unknown.shape}, the map {blocked.shape}")
+            unknown.setflags(write=False)
+            object.__setattr__(self, "unknown", unknown)
 
     # -- shape and cells -------------------------------------------------------------
     @property
@@ -184,7 +201,15 @@ class GridMap:
             raise InvalidParameter("give the robot radius either in cells (robot_radius) or in metres (robot_radius_m), not both")
         given = robot_radius if robot_radius is not None else robot_radius_m
         radius = _number(given, "robot radius")
+        if not math.isfinite(radius) or radius < 0:
+            raise InvalidParameter(f"robot radius must be a non-negative number, got {radius}")
         if robot_radius is None:
+            if not self.resolution_declared:
+                raise InvalidParameter(
+                    f"a robot radius in metres needs the map's resolution, and {self.name or 'this map'} declares none "
+                    "(only ROS map YAMLs do); pass --resolution M (resolution=M in load_map) or give the radius "
+                    "in cells with --robot-radius (robot_radius=)"
+                )
             radius /= self.resolution
         if not math.isfinite(radius) or radius < 0:
             raise InvalidParameter(f"robot radius must be a non-negative number, got {radius}")
@@ -194,7 +219,8 @@ class GridMap:
             if radius > 0 and self.blocked.any():
                 # distance from each free cell's centre to the nearest blocked cell's centre
                 grown = self.blocked | (ndimage.distance_transform_edt(~self.blocked) <= radius + 1e-9)
-            self._cache[key] = GridMap(grown, self.resolution, self.origin, self.name)
+            self._cache[key] = GridMap(grown, self.resolution, self.origin, self.name,
+                                       resolution_declared=self.resolution_declared, unknown=self.unknown)
         return self._cache[key]
 
     def clearance(self) -> np.ndarray:
@@ -208,6 +234,39 @@ class GridMap:
             d.setflags(write=False)
             self._cache[key] = d
         return self._cache[key]
+
+
+def as_grid(value: object) -> GridMap:
+    """A GridMap as given, or one built from a 2-D array-like (True / nonzero = obstacle).
+
+    Examples
+    --------
+    >>> as_grid([[0, 2], [0, 0]]).blocked.tolist()
+    [[False, True], [False, False]]
+
+    Raises
+    ------
+    InvalidParameter
+        For a path or name (read it with :func:`antpath.load_map` first).
+    InvalidMap
+        For what is not a 2-D array of numbers or booleans (ragged rows, NaN, text).
+    """
+    if isinstance(value, GridMap):
+        return value
+    if isinstance(value, (str, bytes, os.PathLike)):
+        raise InvalidParameter(
+            f"expected a GridMap or a 2-D array, got the path {value!r}; read a file with antpath.load_map(path) first"
+        )
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError) as exc:  # ragged rows, objects numpy cannot stack
+        raise InvalidMap(f"a grid map needs a 2-D array of cells (True / nonzero = obstacle): {exc}") from None
+    if array.dtype.kind not in "biuf":
+        raise InvalidMap(f"a grid map needs a 2-D array of numbers or booleans (True / nonzero = obstacle), "
+                         f"got {array.dtype} values")
+    if array.dtype.kind == "f" and np.isnan(array).any():
+        raise InvalidMap("a grid map array holds NaN; mark each cell 0 (free) or nonzero (obstacle)")
+    return GridMap(array != 0 if array.dtype.kind != "b" else array)
 
 
 def _neighbour_table(blocked: np.ndarray, connectivity: int, corner_cutting: bool) -> NeighbourTable:

@@ -35,6 +35,18 @@ def memory_budget() -> float:
     return float("inf") if total is None else MEMORY_FRACTION * total
 
 
+def budget_share() -> str:
+    """The limit the guards apply, in words: ``"80 % of the machine's 23.5 GiB"``.
+
+    >>> "%" in budget_share()
+    True
+    """
+    total = physical_memory()
+    if total is None:  # pragma: no cover - non-POSIX
+        return "the machine's memory is unknown"
+    return f"{MEMORY_FRACTION:.0%} of the machine's {gib(total)}".replace("%", " %", 1)
+
+
 def gib(n: float) -> str:
     return f"{n / 2**30:.1f} GiB"
 

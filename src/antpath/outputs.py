@@ -179,3 +179,20 @@ def check_output_folder(path: PathLike, option: str = "--out") -> Path:
             f"{option} {folder} cannot be written ({exc.strerror or exc}); choose a folder you can write to"
         ) from None
     return folder
+
+
+def figure_metadata(path: PathLike, kind: str = "figure") -> dict[str, str]:
+    """The ``metadata=`` for matplotlib's ``savefig`` that marks the file as antpath's.
+
+    PNG takes it as a text chunk (``Software``), PDF, SVG and PostScript as ``Creator``;
+    other formats (JPEG, TIFF, ...) carry no metadata, so ``{}``.
+
+    >>> figure_metadata("a.png"), figure_metadata("a.jpg")
+    ({'Software': 'antpath figure'}, {})
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix == ".png":
+        return {"Software": f"{MARK} {kind}"}
+    if suffix in (".pdf", ".svg", ".svgz", ".ps", ".eps"):
+        return {"Creator": f"{MARK} {kind}"}
+    return {}

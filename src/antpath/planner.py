@@ -13,16 +13,18 @@ from __future__ import annotations
 
 import math
 import secrets
+import time
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from scipy import ndimage
 
 from . import exact
 from .aco.config import ColonyConfig
 from .aco.presets import PRESETS
-from .errors import InvalidParameter, NoPath
-from .grid import Cell, GridMap
+from .errors import GoalOccupied, InvalidParameter, NoPath, StartOccupied
+from .grid import Cell, GridMap, as_grid
 from .result import PlanResult
 
 #: exact planners by name; colony presets are added from :mod:`antpath.aco.presets`
@@ -85,8 +87,73 @@ def _planner(algorithm: Any, parameters: dict[str, Any], on_iteration: Any) -> t
     return name, PRESETS[name].with_overrides(**parameters)
 
 
+def _occupied_message(original: GridMap, grid: GridMap, what: str, cell: Cell, given: bool) -> str | None:
+    """Why a blocked start or goal is blocked, and the nearest cell that is not (None: the plain message)."""
+    free = ~grid.blocked
+    nearest = ""
+    if free.any():
+        _, (rows, cols) = ndimage.distance_transform_edt(grid.blocked, return_indices=True)
+        nearest = f"{int(rows[cell])},{int(cols[cell])}"
+    r, c = cell
+    if not original.blocked[r, c]:
+        fix = f"the nearest cell clear of it is {nearest}" if nearest else "no cell is clear of it; use a smaller radius"
+        return f"{what} {r},{c} is free but within the robot radius of an obstacle; {fix}"
+    if not given:
+        corner = "top-left" if what == "start" else "bottom-right"
+        hint = f", e.g. the nearest free cell --{what} {nearest}" if nearest else ""
+        return (f"the default {what} {r},{c} (the map's {corner} corner, used when no {what} is given) is inside "
+                f"an obstacle; choose a free {what} with --{what} ROW,COL ({what}=(row, col) in Python){hint}")
+    return None
+
+
+def _endpoints(original: GridMap, grid: GridMap, start: Any, goal: Any) -> tuple[Cell, Cell]:
+    """Start and goal (the corners by default), checked on the map the plan runs on."""
+    default_start, default_goal = grid.corners
+    given = {"start": start is not None, "goal": goal is not None}
+    start = default_start if start is None else _cell(start, "start")
+    goal = default_goal if goal is None else _cell(goal, "goal")
+    try:
+        grid.check_endpoints(start, goal)
+    except (StartOccupied, GoalOccupied) as exc:
+        what, cell = ("start", start) if isinstance(exc, StartOccupied) else ("goal", goal)
+        message = _occupied_message(original, grid, what, cell, given[what])
+        if message is None:
+            raise
+        raise type(exc)(message) from None
+    return start, goal
+
+
+def _rule(connectivity: Any, corner_cutting: Any) -> dict[str, Any]:
+    if connectivity not in (4, 8) or isinstance(connectivity, bool):
+        raise InvalidParameter(f"connectivity must be 4 or 8, got {connectivity!r}")
+    if connectivity == 4 and corner_cutting:
+        raise InvalidParameter("corner cutting concerns diagonal moves, and connectivity 4 has none; "
+                               "drop --corner-cutting (corner_cutting=) or use connectivity 8")
+    return dict(connectivity=int(connectivity), corner_cutting=bool(corner_cutting))
+
+
+def _yardstick(grid: GridMap, start: Cell, goal: Cell, rule: dict[str, Any], result: PlanResult) -> bool:
+    """Put the exact optimum beside a colony's result (one A*); return whether a path exists.
+
+    A goal in another component is found out first by labelling the free cells (without
+    corner cutting an 8-connected move rule reaches what straight moves reach), so A*
+    never explores a whole map only to find nothing.
+    """
+    t0 = time.perf_counter()
+    eight = rule["connectivity"] == 8 and rule["corner_cutting"]
+    labels, _ = ndimage.label(~grid.blocked, structure=np.ones((3, 3)) if eight else None)
+    if labels[start] != labels[goal]:
+        result.optimal_length = None
+        result.optimum_seconds = time.perf_counter() - t0
+        return False
+    truth = exact.astar(grid, start, goal, **rule)
+    result.optimal_length = truth.length if truth.found else None
+    result.optimum_seconds = time.perf_counter() - t0
+    return truth.found
+
+
 def plan(
-    grid: GridMap,
+    grid: GridMap | Any,
     start: Cell | None = None,
     goal: Cell | None = None,
     *,
@@ -98,14 +165,16 @@ def plan(
     robot_radius_m: float | None = None,
     raise_on_no_path: bool = False,
     on_iteration: Callable[..., None] | None = None,
+    optimum: bool = True,
     **parameters: Any,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` (default: top-left to bottom-right corner).
 
     Parameters
     ----------
-    grid : GridMap
-        The map (see :func:`antpath.load_map`).
+    grid : GridMap or array-like
+        The map (see :func:`antpath.load_map`), or a 2-D array or list of lists
+        (True / nonzero = obstacle, as 1 in the text format).
     algorithm : str
         ``dijkstra``, ``astar`` or a colony preset (``aco``, ``tiaco``, ``acs``, ``mmas``, ...).
     seed : int
@@ -119,48 +188,63 @@ def plan(
     on_iteration : callable
         Colony planners only: called after every iteration with an
         :class:`antpath.aco.colony.IterationView` (pheromone, walks, rho), for animations.
+    optimum : bool
+        Colony planners only: put the exact optimum beside the result (one A* from start
+        to goal after the run, its time in ``result.optimum_seconds``). False skips it:
+        ``optimal_length`` and ``gap`` are then None. Exact planners are their own optimum.
     **parameters
         Colony parameters (``ants``, ``iterations``, ``alpha``, ``beta``, ``rho``, ...).
 
     Returns
     -------
     PlanResult
-        With ``optimal_length``, the exact optimum under the same move rule, always filled.
+        With ``optimal_length``, the exact optimum under the same move rule (None when
+        no path exists, or with ``optimum=False``).
+
+    Examples
+    --------
+    >>> r = plan([[0, 0, 0], [1, 1, 0], [0, 0, 0]], algorithm="dijkstra")
+    >>> r.found, r.length == r.optimal_length, r.optimum_seconds
+    (True, True, None)
 
     Raises
     ------
     OutsideMap, StartOccupied, GoalOccupied
-        When start or goal lies outside the map or in an obstacle (after inflation).
+        When start or goal lies outside the map or in an obstacle (after inflation: the
+        message then names the nearest cell clear of it).
     InvalidParameter
         For an unknown algorithm, a bad seed or colony parameter, colony parameters given to
-        an exact planner, or a robot radius given both in cells and metres.
+        an exact planner, a robot radius given both in cells and metres (or in metres on a
+        map without a resolution), or corner cutting under connectivity 4.
+    InvalidMap
+        For an array that is not a 2-D grid of numbers or booleans.
     MapTooLarge
         When the run or the exact optimum would not fit in memory (checked before either).
     NoPath
         Only with ``raise_on_no_path=True``, when no path joins start and goal.
     """
+    original = grid = as_grid(grid)
     if robot_radius is not None or robot_radius_m is not None:
-        grid = grid.inflate(robot_radius, robot_radius_m=robot_radius_m)
-    default_start, default_goal = grid.corners
-    start = default_start if start is None else _cell(start, "start")
-    goal = default_goal if goal is None else _cell(goal, "goal")
-    grid.check_endpoints(start, goal)
-    rule = dict(connectivity=connectivity, corner_cutting=corner_cutting)
+        grid = original.inflate(robot_radius, robot_radius_m=robot_radius_m)
+    start, goal = _endpoints(original, grid, start, goal)
+    rule = _rule(connectivity, corner_cutting)
     name, config = _planner(algorithm, parameters, on_iteration)
-    if config is not None:
-        from .aco.colony import check_run_memory
-
-        check_run_memory(grid, config)  # before the truth: refuse what cannot run at all
-    exact.check_memory(grid.n_cells)
-    truth = exact.dijkstra(grid, start, goal, **rule)
     if config is None:
-        result = truth if name == "dijkstra" else EXACT_PLANNERS[name](grid, start, goal, **rule)
+        exact.check_memory(grid.n_cells, name)
+        result = EXACT_PLANNERS[name](grid, start, goal, **rule)
+        result.optimal_length = result.length if result.found else None  # exact: its own optimum
+        exists = result.found
     else:
-        from .aco.colony import run_colony
+        from .aco.colony import check_run_memory, run_colony
 
+        check_run_memory(grid, config)  # before anything runs: refuse what cannot run at all
+        if optimum:
+            exact.check_memory(grid.n_cells, "astar")
         result = run_colony(grid, start, goal, config, seed=resolve_seed(seed), rule=rule, on_iteration=on_iteration)
-    result.optimal_length = truth.length if truth.found else None
-    if not truth.found and raise_on_no_path:
+        exists = _yardstick(grid, start, goal, rule, result) if optimum else result.found
+        if raise_on_no_path and not exists and not optimum:  # unknown yet: look
+            exists = exact.astar(grid, start, goal, **rule).found
+    if not exists and raise_on_no_path:
         raise NoPath(f"no path joins start {start} and goal {goal} on this map")
     if result.found and not math.isfinite(result.length):  # pragma: no cover - guard
         raise AssertionError("planner reported a path of infinite length")

@@ -43,6 +43,8 @@ class PlanResult:
     first_best_iteration: int | None = None
     compile_seconds: float = 0.0
     expanded: int | None = None
+    #: seconds of the exact yardstick run beside a colony (None: none ran, see ``plan(optimum=)``)
+    optimum_seconds: float | None = None
     #: final pheromone (cells x 8) of a colony run, for heat maps; not serialised
     pheromone: Any = field(default=None, repr=False)
 
@@ -83,6 +85,7 @@ class PlanResult:
             "optimal_length": self.optimal_length,
             "gap": self.gap,
             "seconds": self.seconds,
+            "optimum_seconds": self.optimum_seconds,
             "compile_seconds": self.compile_seconds,
         }
         if self.seed is not None:

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import InvalidParameter
 from ..grid import Cell, GridMap
-from ..memory import MEMORY_FRACTION, gib, require
+from ..memory import budget_share, gib, require
 from ..metrics import count_turns, octile, path_length
 from ..result import PlanResult
 from . import kernel
@@ -88,8 +88,8 @@ def check_memory(n_cells: int, ants: int, max_steps: int) -> int:
     need = n_cells * BYTES_PER_CELL + ants * (max_steps + 1) * BYTES_PER_WALK_SLOT
     require(need, lambda need, budget: (
         f"this run needs about {gib(need)} ({n_cells} cells x {BYTES_PER_CELL} bytes "
-        f"+ {ants} ants x {max_steps + 1} walk slots x {BYTES_PER_WALK_SLOT} bytes) but the machine "
-        f"has {gib(budget / MEMORY_FRACTION)}; use a smaller map, fewer ants or a max_steps bound"))
+        f"+ {ants} ants x {max_steps + 1} walk slots x {BYTES_PER_WALK_SLOT} bytes) but a run may use at most "
+        f"{gib(budget)} ({budget_share()}); use a smaller map, fewer ants or a max_steps bound"))
     return need
 
 

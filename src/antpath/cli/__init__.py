@@ -28,6 +28,7 @@ import argparse
 import errno
 import json
 import os
+import re
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -46,8 +47,9 @@ from ..errors import (
     UsageError,
 )
 from ..grid import Cell, GridMap
-from ..io import load_map
-from ..planner import algorithm_names, colony_presets, plan
+from ..io import load_map, map_inputs
+from ..outputs import check_output
+from ..planner import EXACT_PLANNERS, algorithm_names, colony_presets, plan
 from ..result import PlanResult
 from . import cover, generate
 from .bench import add_bench_parser
@@ -84,17 +86,18 @@ class _Parser(argparse.ArgumentParser):
 
 
 # -- argument values -----------------------------------------------------------------
+_INTEGER = re.compile(r"[-+]?[0-9]+")
+
+
 def parse_cell(text: str | None, option: str) -> tuple[int, int] | None:
     """``"R,C"`` -> ``(R, C)``; None stays None (the map's corner is used)."""
     if text is None:
         return None
     parts = text.replace(" ", "").split(",")
-    try:
-        if len(parts) != 2:
-            raise ValueError
-        return int(parts[0]), int(parts[1])
-    except ValueError:
-        raise InvalidParameter(f"{option} must be ROW,COL (two integers), got {text!r}") from None
+    # ASCII digits only: int() would also take '٣' (an Arabic-Indic 3) and '3_0' (30)
+    if len(parts) != 2 or not all(_INTEGER.fullmatch(part) for part in parts):
+        raise InvalidParameter(f"{option} must be ROW,COL (two integers), got {text!r}")
+    return int(parts[0]), int(parts[1])
 
 
 # -- the plan subcommand -------------------------------------------------------------
@@ -166,6 +169,17 @@ def add_plan_parser(subparsers: Any) -> None:
         "--unknown-as-free", action="store_true",
         help="ROS maps: treat unknown cells as free (default: blocked)",
     )
+    p.add_argument(
+        "--resolution", type=float, metavar="M",
+        help="metres per cell, for maps that declare none (text, .npy, images, .map): needed by "
+             "--robot-radius-m (ROS maps declare their own)",
+    )
+    p.add_argument(
+        "--no-optimum", action="store_true",
+        help="colonies: skip the exact yardstick (one A* after the run); optimal and gap are then unknown",
+    )
+    p.add_argument("--force", action="store_true",
+                   help="replace an existing --plot/--animate file that antpath did not write (never an input)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of the table")
     p.add_argument("--plot", metavar="FILE.png", help="write a figure of the map and path(s) to FILE")
     p.add_argument("--animate", metavar="FILE.gif",
@@ -248,6 +262,11 @@ def _plan_all(args: argparse.Namespace, grid: GridMap, start: Cell, goal: Cell, 
     colony_params = dict(colony_parameters(args))
     common = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting,
                   robot_radius=args.robot_radius, robot_radius_m=args.robot_radius_m)
+    if args.no_optimum:
+        if args.algorithm in EXACT_PLANNERS:
+            raise InvalidParameter(f"--no-optimum concerns colonies; {args.algorithm} is exact, "
+                                   "its own optimum at no extra cost: drop --no-optimum")
+        colony_params["optimum"] = False
     results = []
     for name in names:
         # exact planners refuse colony parameters (a mistake when asked for by name);
@@ -256,6 +275,11 @@ def _plan_all(args: argparse.Namespace, grid: GridMap, start: Cell, goal: Cell, 
         if recorder is not None:
             params = {**params, "on_iteration": recorder}
         results.append(plan(grid, start, goal, algorithm=name, seed=args.seed, **common, **params))
+    truth = results[0]
+    if args.algorithm == "all" and truth.algorithm in EXACT_PLANNERS:
+        for r in results:  # --no-optimum: the exact rows already hold the optimum
+            if r.optimal_length is None and truth.found:
+                r.optimal_length = truth.length
     return results
 
 
@@ -297,11 +321,16 @@ def run_plan(args: argparse.Namespace) -> int:
 
         _check_animate_target(args.animate, args.algorithm)
         recorder = FrameRecorder()
-    original = load_map(args.map, threshold=args.threshold, unknown_as_free=args.unknown_as_free)
+    original = load_map(args.map, threshold=args.threshold, unknown_as_free=args.unknown_as_free,
+                        resolution=args.resolution)
+    inputs = [*map_inputs(args.map), *([args.config] if args.config else [])]
+    for option in ("plot", "animate"):
+        if getattr(args, option) is not None:
+            check_output(getattr(args, option), f"--{option}", inputs=inputs, force=args.force)
+    results = _plan_all(args, original, start, goal, recorder)  # None: plan() takes the corner and says so
     default_start, default_goal = original.corners
     start = default_start if start is None else start
     goal = default_goal if goal is None else goal
-    results = _plan_all(args, original, start, goal, recorder)
     _draw(args, original, results, start, goal, recorder)
 
     if args.json:
@@ -318,7 +347,10 @@ def run_plan(args: argparse.Namespace) -> int:
     failed = [r for r in results if not r.found]
     if not failed:
         return EXIT_FOUND
-    if failed[0].optimal_length is None:  # no path exists: one sentence is enough
+    if args.no_optimum and failed[0].algorithm in colony_presets() and args.algorithm != "all":
+        print(f"{PROG}: {failed[0].algorithm} found no path between start {start[0]},{start[1]} and goal "
+              f"{goal[0]},{goal[1]}; whether one exists is not known (--no-optimum)", file=sys.stderr)
+    elif failed[0].optimal_length is None:  # no path exists: one sentence is enough
         print(_no_path_sentence(failed[0], start, goal), file=sys.stderr)
     else:
         for r in failed:

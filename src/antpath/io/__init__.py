@@ -26,14 +26,17 @@ Examples
 
 from __future__ import annotations
 
+import math
 import os
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import InvalidParameter, MapNotFound, UnknownFormat
-from ..grid import GridMap
+from ..errors import AntpathWarning, InvalidParameter, MapNotFound, OutputExists, UnknownFormat
+from ..grid import GridMap, as_grid
+from ..outputs import check_output, written_by_antpath
 from . import image, movingai, npy, ros, text
 from ._files import file_status
 from .bundled import bundled_names, bundled_path
@@ -45,6 +48,7 @@ __all__ = [
     "bundled_path",
     "load_map",
     "load_movingai_map",
+    "map_inputs",
     "read_scen",
     "save_map",
     "scen_map_path",
@@ -62,6 +66,9 @@ _WRITERS: dict[str, Callable[[GridMap, Path], None]] = {
     ".yaml": ros.save_ros,
     ".yml": ros.save_ros,
 }
+
+#: map formats whose files carry antpath's mark (so save_map may replace its own)
+_MARKED = (".png", ".pgm", ".yaml", ".yml")
 
 READ_EXTENSIONS = (*_TEXT[1:], ".csv", ".npy", *image.IMAGE_READ, ".map", ".yaml", ".yml")
 WRITE_EXTENSIONS = tuple(ext for ext in _WRITERS if ext)
@@ -90,25 +97,40 @@ def _resolve(path_or_name: str | os.PathLike) -> tuple[Path, str]:
 
 
 def load_map(
-    path_or_name: str | os.PathLike, *, threshold: float | None = None, unknown_as_free: bool = False
+    path_or_name: str | os.PathLike | np.ndarray | list,
+    *,
+    threshold: float | None = None,
+    unknown_as_free: bool = False,
+    resolution: float | None = None,
 ) -> GridMap:
     """Read a map, choosing the format from the extension.
 
     Parameters
     ----------
-    path_or_name : str or path
-        A map file, or the name of a bundled map (``demo20``, ``demo30``).
+    path_or_name : str, path or array-like
+        A map file, the name of a bundled map (``demo20``, ``demo30``), or a 2-D array
+        or list of lists (True / nonzero = obstacle, as 1 in the text format).
     threshold : float, optional
         Images only: a pixel is blocked when darker than ``threshold * 255``
-        (default 0.5, i.e. values 0-127 are blocked).
+        (default 0.5, i.e. values 0-127 are blocked). Refused for other formats.
     unknown_as_free : bool
         ROS maps only: treat unknown cells (between ``free_thresh`` and
-        ``occupied_thresh``) as free instead of blocked.
+        ``occupied_thresh``) as free instead of blocked. Refused for other formats; an
+        :class:`~antpath.errors.AntpathWarning` when the map has no unknown cell.
+    resolution : float, optional
+        Metres per cell, for a format that declares none (text, .npy, images, .map,
+        arrays), so that radii and lengths in metres mean something. A ROS map keeps its
+        own; a different value is refused.
 
     Returns
     -------
     GridMap
         Named after the file (or the bundled map); ROS maps carry their resolution and origin.
+
+    Examples
+    --------
+    >>> load_map([[0, 1], [0, 0]], resolution=0.05).resolution
+    0.05
 
     Raises
     ------
@@ -119,39 +141,139 @@ def load_map(
     InvalidMap
         The file cannot be read as a map; the message names the file and, where it
         can, the line.
+    InvalidParameter
+        ``threshold`` for a format that is not an image, ``unknown_as_free`` for one that
+        is not a ROS map, a bad ``resolution`` or one that contradicts the ROS YAML's.
     """
+    if isinstance(path_or_name, (np.ndarray, list, tuple)):
+        _check_format_options("an array", "", threshold, unknown_as_free)
+        grid = as_grid(path_or_name)
+        return _with_resolution(grid, resolution, "the array") if resolution is not None else grid
     path, name = _resolve(path_or_name)
     suffix = path.suffix.lower()
-    if suffix in _TEXT or suffix == ".csv":
-        grid = text.load_text(path)
-    elif suffix == ".npy":
-        grid = npy.load_npy(path)
-    elif suffix in image.IMAGE_READ:
-        grid = image.load_image(path, threshold)
-    elif suffix == ".map":
-        grid = movingai.load_movingai_map(path)
-    elif suffix in (".yaml", ".yml"):
-        grid = ros.load_ros(path, unknown_as_free)
-    else:
-        raise UnknownFormat(
-            f"cannot read {path}: unknown extension {path.suffix!r}; "
-            f"known map formats: {', '.join(READ_EXTENSIONS)} (or no extension for 0/1 text)"
-        )
+    _check_format_options(str(path), suffix, threshold, unknown_as_free)
+    grid = _read(path, suffix, threshold, unknown_as_free)
+    if resolution is not None:
+        grid = _with_resolution(grid, resolution, str(path))
     if grid.name != name:
-        grid = GridMap(grid.blocked, grid.resolution, grid.origin, name)
+        grid = GridMap(grid.blocked, grid.resolution, grid.origin, name, resolution_declared=grid.resolution_declared)
     return grid
 
 
-def save_map(grid: GridMap | np.ndarray, path: str | os.PathLike) -> None:
+def map_inputs(path_or_name: str | os.PathLike) -> list[Path]:
+    """The files a map is read from: the file, and for a ROS YAML the image it names.
+
+    What an output must never overwrite (see :mod:`antpath.outputs`).
+
+    Examples
+    --------
+    >>> [p.name for p in map_inputs("demo20")]
+    ['demo20.txt']
+
+    Raises
+    ------
+    MapNotFound, InvalidMap
+        As :func:`load_map` does for the same argument.
+    """
+    if not isinstance(path_or_name, (str, os.PathLike)):
+        return []
+    path, _ = _resolve(path_or_name)
+    if path.suffix.lower() in (".yaml", ".yml"):
+        return [path, ros.read_ros_yaml(path)["image"]]
+    return [path]
+
+
+def _read(path: Path, suffix: str, threshold: float | None, unknown_as_free: bool) -> GridMap:
+    if suffix in _TEXT or suffix == ".csv":
+        return text.load_text(path)
+    if suffix == ".npy":
+        return npy.load_npy(path)
+    if suffix in image.IMAGE_READ:
+        return image.load_image(path, threshold)
+    if suffix == ".map":
+        return movingai.load_movingai_map(path)
+    if suffix in (".yaml", ".yml"):
+        grid, unknown = ros.load_ros_counting(path, unknown_as_free)
+        if unknown_as_free and unknown == 0:
+            warnings.warn(f"--unknown-as-free has no effect: {path} has no unknown cells", AntpathWarning, stacklevel=3)
+        return grid
+    raise UnknownFormat(
+        f"cannot read {path}: unknown extension {path.suffix!r}; "
+        f"known map formats: {', '.join(READ_EXTENSIONS)} (or no extension for 0/1 text)"
+    )
+
+
+def _check_format_options(source: str, suffix: str, threshold: float | None, unknown_as_free: bool) -> None:
+    """Refuse the options that the map's format ignores (they would be silently dropped)."""
+    is_ros = suffix in (".yaml", ".yml")
+    if threshold is not None and suffix not in image.IMAGE_READ:
+        where = "its YAML's occupied_thresh and free_thresh set the classes" if is_ros else "it has no grey levels"
+        raise InvalidParameter(
+            f"--threshold applies to image maps ({', '.join(image.IMAGE_READ)}), not to {source}: {where}; "
+            "drop --threshold"
+        )
+    if unknown_as_free and not is_ros:
+        raise InvalidParameter(
+            f"--unknown-as-free applies to ROS maps (.yaml), whose images mark unknown cells; {source} has none; "
+            "drop --unknown-as-free"
+        )
+
+
+def _with_resolution(grid: GridMap, resolution: float, source: str) -> GridMap:
+    """``grid`` with a declared resolution (a ROS map's own may only be confirmed)."""
+    value = _as_positive(resolution)
+    if grid.resolution_declared and value != grid.resolution:
+        raise InvalidParameter(
+            f"{source} declares resolution {grid.resolution:g} m per cell; --resolution {resolution:g} contradicts it: "
+            "drop --resolution"
+        )
+    return GridMap(grid.blocked, value, grid.origin, grid.name)
+
+
+def _as_positive(value: object) -> float:
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError, OverflowError):
+        number = math.nan
+    if isinstance(value, bool) or not math.isfinite(number) or number <= 0:
+        raise InvalidParameter(f"resolution must be a positive number of metres per cell, got {value!r}")
+    return number
+
+
+def save_map(grid: GridMap | np.ndarray, path: str | os.PathLike, *, force: bool = False) -> None:
     """Write a map in the format its extension names.
 
     ``.txt``/``.dat``/no extension: 0/1 rows separated by spaces; ``.csv``: by commas;
     ``.npy``: a bool array; ``.png``/``.pgm``/``.bmp``: black obstacles on white;
     ``.map``: MovingAI (``@`` blocked, ``.`` free); ``.yaml``/``.yml``: a ROS map
     YAML and a ``.pgm`` of the same stem beside it (resolution and origin kept).
+
+    An existing file (perhaps the map this one was read from) is replaced only when
+    antpath wrote it, or with ``force=True``. PNG, PGM and ROS YAML maps carry antpath's
+    mark (a PNG text chunk, a comment); text, CSV, ``.npy``, BMP and ``.map`` files have no
+    room for one, so an existing one is replaced only with ``force=True``.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "m.txt"
+    >>> save_map([[0, 1]], path)
+    >>> save_map([[1, 1]], path)
+    Traceback (most recent call last):
+    ...
+    antpath.errors.OutputExists: save_map .../m.txt exists and antpath did not write it (or ...
+    >>> save_map([[1, 1]], path, force=True)
+
+    Raises
+    ------
+    UnknownFormat
+        The extension names no format antpath writes.
+    OutputExists
+        A file to write exists and ``force`` is False.
+    InvalidParameter
+        The file cannot be written (no such folder, permissions).
     """
-    if not isinstance(grid, GridMap):
-        grid = GridMap(np.asarray(grid))
+    grid = as_grid(grid)
     path = Path(path)
     writer = _WRITERS.get(path.suffix.lower())
     if writer is None:
@@ -159,4 +281,13 @@ def save_map(grid: GridMap | np.ndarray, path: str | os.PathLike) -> None:
             f"cannot write {path}: unknown extension {path.suffix!r}; "
             f"antpath writes {', '.join(WRITE_EXTENSIONS)} (or no extension for 0/1 text)"
         )
+    targets = [path, path.with_suffix(".pgm")] if writer is ros.save_ros else [path]
+    for target in targets:
+        marked = target.suffix.lower() in _MARKED and written_by_antpath(target)
+        if target.exists() and not force and not marked:
+            raise OutputExists(
+                f"save_map {target} exists and antpath did not write it (or the format carries no mark); "
+                "choose another file name, or pass force=True to replace it"
+            )
+        check_output(target, "save_map", force=True)  # a directory is refused
     writer(grid, path)

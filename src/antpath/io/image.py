@@ -28,7 +28,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
-from PIL import Image, UnidentifiedImageError
+from PIL import Image, PngImagePlugin, UnidentifiedImageError
 
 from ..errors import AntpathError, InvalidMap, InvalidParameter, MapTooLarge, UnknownFormat
 from ..grid import GridMap
@@ -98,6 +98,10 @@ def load_image(path: Path, threshold: float | None = None) -> GridMap:
     return GridMap(pixels < level * 255.0, name=path.name)
 
 
+#: the mark in the maps antpath writes where the format has room (PNG text, PGM and YAML comments)
+MAP_MARK = "antpath map"
+
+
 def encode_image(pixels: np.ndarray, suffix: str) -> bytes:
     """PNG / PGM / BMP bytes of a uint8 grayscale array."""
     fmt = IMAGE_WRITE.get(suffix.lower())
@@ -106,8 +110,17 @@ def encode_image(pixels: np.ndarray, suffix: str) -> bytes:
             f"cannot write {suffix} images; save maps as {', '.join(IMAGE_WRITE)} (JPEG would blur the cells)"
         )
     buffer = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(pixels, dtype=np.uint8)).save(buffer, format=fmt)
-    return buffer.getvalue()
+    image = Image.fromarray(np.ascontiguousarray(pixels, dtype=np.uint8))
+    if fmt == "PNG":
+        info = PngImagePlugin.PngInfo()
+        info.add_text("Software", MAP_MARK)  # antpath.outputs recognises its own maps by it
+        image.save(buffer, format=fmt, pnginfo=info)
+    else:
+        image.save(buffer, format=fmt)
+    data = buffer.getvalue()
+    if fmt == "PPM" and data[:3] == b"P5\n":  # a PGM header comment, which every reader skips
+        data = b"P5\n# " + MAP_MARK.encode() + b"\n" + data[3:]
+    return data
 
 
 def save_image(grid: GridMap, path: Path) -> None:

@@ -39,6 +39,7 @@ Examples
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -47,7 +48,7 @@ import yaml
 from ..errors import InvalidMap
 from ..grid import GridMap
 from ._files import file_status, read_text, write_bytes, write_text
-from .image import encode_image, read_gray
+from .image import MAP_MARK, encode_image, read_gray
 
 MODES = ("trinary", "scale", "raw")
 DEFAULT_OCCUPIED_THRESH = 0.65
@@ -59,8 +60,34 @@ FREE_PIXEL, OCCUPIED_PIXEL = 254, 0
 LOAD_BYTES_PER_CELL = 32
 
 
+#: a number as YAML users write it, which PyYAML (YAML 1.1) may read as a string: 5e-2, 1E3,
+#: +.5, 0x1A, 0o17 (ASCII digits only)
+_NUMBER = re.compile(r"[-+]?(?:(?:[0-9][0-9_]*)?\.?[0-9_]*(?:[eE][-+]?[0-9]+)?|0x[0-9a-fA-F]+|0o[0-7]+)")
+
+
+def _yaml_number(text: str) -> float | None:
+    """A string PyYAML left unparsed that YAML 1.2 (and map_server's yaml-cpp) reads as a number."""
+    text = text.strip()
+    if not _NUMBER.fullmatch(text) or not any(ch.isdigit() for ch in text):
+        return None
+    body = text.lstrip("+-")
+    sign = -1.0 if text.startswith("-") else 1.0
+    try:
+        if body[:2] in ("0x", "0o"):
+            return sign * int(body[2:], 16 if body[1] == "x" else 8)
+        return float(text.replace("_", ""))
+    except (ValueError, OverflowError):
+        return None
+
+
 def _finite(value: object) -> float | None:
-    """``value`` as a finite float, or None (bools, strings, NaN, inf and ints beyond float)."""
+    """``value`` as a finite float, or None (bools, other strings, NaN, inf and ints beyond float).
+
+    >>> _finite("5e-2"), _finite(".5"), _finite("+1"), _finite("0x10"), _finite("fast")
+    (0.05, 0.5, 1.0, 16.0, None)
+    """
+    if isinstance(value, str):
+        value = _yaml_number(value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         return None
     try:
@@ -168,6 +195,12 @@ def classify(pixels: np.ndarray, *, negate: bool, occupied_thresh: float, free_t
 
 
 def load_ros(path: Path, unknown_as_free: bool = False) -> GridMap:
+    """The map a ROS map_server YAML describes (unknown cells blocked unless ``unknown_as_free``)."""
+    return load_ros_counting(path, unknown_as_free)[0]
+
+
+def load_ros_counting(path: Path, unknown_as_free: bool = False) -> tuple[GridMap, int]:
+    """:func:`load_ros`, and the number of unknown cells in the image."""
     info = read_ros_yaml(path)
     pixels = read_gray(info["image"], LOAD_BYTES_PER_CELL)
     occupied, unknown = classify(
@@ -175,7 +208,9 @@ def load_ros(path: Path, unknown_as_free: bool = False) -> GridMap:
         free_thresh=info["free_thresh"], mode=info["mode"],
     )
     blocked = occupied if unknown_as_free else occupied | unknown
-    return GridMap(blocked, resolution=info["resolution"], origin=info["origin"], name=path.name)
+    grid = GridMap(blocked, resolution=info["resolution"], origin=info["origin"], name=path.name,
+                   unknown=unknown if unknown.any() else None)
+    return grid, int(unknown.sum())
 
 
 def save_ros(grid: GridMap, path: Path) -> None:
@@ -192,4 +227,4 @@ def save_ros(grid: GridMap, path: Path) -> None:
         "occupied_thresh": DEFAULT_OCCUPIED_THRESH,
         "free_thresh": DEFAULT_FREE_THRESH,
     }
-    write_text(path, yaml.safe_dump(info, sort_keys=False))
+    write_text(path, f"# {MAP_MARK}\n" + yaml.safe_dump(info, sort_keys=False))

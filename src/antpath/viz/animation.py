@@ -29,6 +29,7 @@ import numpy as np
 from ..errors import AnimationWriteError, InvalidParameter
 from ..grid import GridMap
 from ..metrics import count_turns, path_length
+from ..outputs import MARK
 from ..result import PlanResult
 
 
@@ -157,7 +158,8 @@ def save_animation(
         images.append(Image.fromarray(rgba[..., :3].copy()).quantize(colors=128))
     duration = int(1000 / fps)
     durations = [duration] * (len(images) - 1) + [duration * 8]  # hold the last frame
-    images[0].save(path, save_all=True, append_images=images[1:], duration=durations, loop=0, optimize=True)
+    images[0].save(path, save_all=True, append_images=images[1:], duration=durations, loop=0, optimize=True,
+                   comment=f"{MARK} animation".encode())  # the mark antpath.outputs looks for
     return len(images)
 
 

@@ -35,6 +35,7 @@ from matplotlib.figure import Figure
 
 from ..errors import InvalidParameter
 from ..grid import GridMap
+from ..outputs import figure_metadata
 from ..result import PlanResult
 from .paths import plot_path
 
@@ -98,7 +99,7 @@ def convergence_figure(
     ax.grid(alpha=0.3)
     ax.set_title(title or "median best-so-far length over seeds (band: interquartile range)", fontsize=9)
     if path is not None:
-        fig.savefig(path, dpi=_DPI)
+        fig.savefig(path, dpi=_DPI, metadata=figure_metadata(path))
     return fig
 
 
@@ -137,7 +138,7 @@ def pheromone_figure(
     if suptitle:
         fig.suptitle(suptitle, fontsize=9)
     if path is not None:
-        fig.savefig(path, dpi=_DPI)
+        fig.savefig(path, dpi=_DPI, metadata=figure_metadata(path))
     return fig
 
 
@@ -162,5 +163,5 @@ def path_figure(
     if suptitle:
         fig.suptitle(suptitle, fontsize=9)
     if path is not None:
-        fig.savefig(path, dpi=_DPI)
+        fig.savefig(path, dpi=_DPI, metadata=figure_metadata(path))
     return fig

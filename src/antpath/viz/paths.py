@@ -28,6 +28,7 @@ from matplotlib.figure import Figure
 
 from ..errors import InvalidParameter
 from ..grid import GridMap
+from ..outputs import figure_metadata
 from ..result import PlanResult
 
 # free, grown by the robot radius, blocked
@@ -128,7 +129,7 @@ def save_path_figure(
         ax.set_axis_off()
     if suptitle:
         fig.suptitle(suptitle, fontsize=10)
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=100, metadata=figure_metadata(path))  # the mark antpath.outputs looks for
 
 
 def supported_formats() -> list[str]:
