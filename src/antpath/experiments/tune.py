@@ -47,7 +47,7 @@ import numpy as np
 
 from ..aco.presets import PRESETS
 from ..errors import CampaignError, InvalidParameter, OutputExists
-from ..grid import GridMap
+from ..grid import Cell, GridMap
 from .campaign import (
     CampaignSummary,
     Progress,
@@ -61,7 +61,6 @@ from .campaign import (
 )
 from .sweep import MARKER, OPTIMUM_TOLERANCE, check_ours, markdown_table, output_folder
 
-Cell = tuple[int, int]
 DEFAULT_OUT = Path("antpath-out") / "tune"
 #: Table 1's budget: 50 ants x 80 iterations
 DEFAULT_BUDGET = 4000
@@ -542,7 +541,10 @@ def _toml_value(value: Any) -> str:
 
 
 def write_toml(path: Path, preset: str, params: Mapping[str, Any], meta: Mapping[str, Any]) -> None:
-    """Write the tuned configuration: a ``[tune]`` table (what made it) and ``[colony]`` (what ``--config`` reads).
+    """Write the tuned configuration: comments saying what made it, and the ``[colony]`` table ``--config`` reads.
+
+    What made it (objective, budget, trials, seed, problems) is in comments, so the file
+    holds nothing but colony parameters for any reader of ``--config`` files.
 
     Examples
     --------
@@ -559,9 +561,8 @@ def write_toml(path: Path, preset: str, params: Mapping[str, Any], meta: Mapping
     """
     check_ours(path)
     lines = [f"# Written by {MARKER} tune: a tuned configuration of the {preset} preset, never a default.",
-             f"# Use it with: antpath plan MAP --algorithm {preset} --config {path.name}",
-             "", "[tune]", f"algorithm = {_toml_value(preset)}"]
-    lines += [f"{k} = {_toml_value(v)}" for k, v in meta.items()]
+             f"# Use it with: antpath plan MAP --algorithm {preset} --config {path.name}", "#"]
+    lines += [f"# {k}: {' '.join(str(v).split())}" for k, v in meta.items()]
     lines += ["", "[colony]"] + [f"{k} = {_toml_value(v)}" for k, v in params.items()]
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
