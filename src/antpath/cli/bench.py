@@ -15,6 +15,7 @@ Examples
 from __future__ import annotations
 
 import argparse
+import math
 import shlex
 import sys
 from pathlib import Path
@@ -25,7 +26,8 @@ from ..experiments.bench import bench_row, bench_specs, collect, disagreements, 
 from ..experiments.bench.report import summary_table
 from ..experiments.bench.runs import REMEDIES
 from ..experiments.bench.scenarios import parse_buckets
-from ..experiments.campaign import read_rows, run_campaign
+from ..experiments.campaign import hold_folder, read_rows, run_campaign
+from ..outputs import check_output, check_output_folder
 from .colony_options import add_colony_arguments, colony_parameters
 
 DEFAULT_ALGORITHMS = "astar,aco,tiaco,tiaco-printed,tiaco-step,acs,mmas"
@@ -77,13 +79,15 @@ def add_bench_parser(subparsers: Any) -> None:
     p.add_argument("--seeds", type=int, default=3, metavar="S", help="seeds 0..S-1 per problem (default 3)")
     p.add_argument("--budget-seconds", type=float, metavar="T",
                    help="per-run time budget of a colony, enforced by capping its iterations")
-    p.add_argument("--jobs", type=int, default=1, metavar="N", help="worker processes (default 1)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="worker processes (default 1; 0 = one per CPU core; at most the cores and the runs)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run on a dask cluster ('local' starts one); needs antpath[dask]")
     p.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help=f"output folder (default {DEFAULT_OUT})")
     again = p.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true", help="keep DIR/bench.csv's rows, run only the missing")
     again.add_argument("--overwrite", action="store_true", help="replace an existing DIR/bench.csv")
+    p.add_argument("--force", action="store_true", help="replace a DIR/bench.md that antpath did not write")
     add_colony_arguments(p)
     p.set_defaults(run=run_bench)
 
@@ -116,6 +120,19 @@ def command_line(args: argparse.Namespace, colony_params: dict[str, Any]) -> str
 def run_bench(args: argparse.Namespace) -> int:
     if args.seeds < 1:
         raise InvalidParameter(f"--seeds must be >= 1, got {args.seeds}")
+    budget = args.budget_seconds
+    if budget is not None and not (math.isfinite(budget) and budget > 0):
+        raise InvalidParameter(f"--budget-seconds must be a positive number of seconds, got {budget:g}")
+    if args.jobs < 0:
+        raise InvalidParameter(f"--jobs must be >= 0 (0 = one per core), got {args.jobs}")
+    out = check_output_folder(args.out)  # a file, under a file, not writable: refused before any run
+    with hold_folder(out):
+        check_output(out / "bench.md", "--out", force=args.force)
+        return _run_bench(args, out)
+
+
+def _run_bench(args: argparse.Namespace, out: Path) -> int:
+    """The benchmark itself, with the output folder held."""
     colony_params = dict(colony_parameters(args))
     bench_variants = variants(args.algorithms.split(","), args.remedy, colony_params)
     problems, notes = collect(args.paths, per_bucket=args.per_bucket, buckets=parse_buckets(args.buckets),
@@ -126,7 +143,6 @@ def run_bench(args: argparse.Namespace) -> int:
         raise InvalidParameter("no scenario left to run (check --buckets, --max-cells and the paths)")
     specs = bench_specs(problems, bench_variants, range(args.seeds), args.budget_seconds)
 
-    out = Path(args.out)
     csv_path = out / "bench.csv"
     summary = run_campaign(specs, csv_path, jobs=args.jobs, scheduler=args.scheduler, resume=args.resume,
                            overwrite=args.overwrite, row_fn=bench_row, label="bench")

@@ -4,7 +4,8 @@ Every :class:`ColonyConfig` field becomes a flag (``ants`` -> ``--ants``, ``n_ta
 ``--n-ta``); booleans get ``--name`` / ``--no-name``. Three ablation switches turn off
 each improvement of ``tiaco``: ``--no-directional``, ``--no-adaptive-rho``,
 ``--no-high-quality``. ``--config FILE.toml`` reads the same names (flat, or under a
-``[colony]`` table); flags given on the command line win over the file.
+``[colony]`` table, or both; every key must be a colony parameter, and no other table is
+allowed); flags given on the command line win over the file.
 
 Examples
 --------
@@ -111,15 +112,29 @@ def read_config(path: str | Path) -> dict[str, Any]:
         raise InvalidParameter(f"cannot read config file {path}: {exc}") from None
     except tomllib.TOMLDecodeError as exc:
         raise InvalidParameter(f"config file {path} is not valid TOML: {exc}") from None
-    if "colony" in data and isinstance(data["colony"], dict):
-        data = data["colony"]
+    return _colony_keys(data, path)
+
+
+def _colony_keys(data: dict[str, Any], path: Path) -> dict[str, Any]:
+    """One rule for a config file: every key is a colony parameter, at the top or under ``[colony]``."""
     known = {f.name for f in _fields()}
-    unknown = sorted(set(data) - known)
-    if unknown:
-        raise InvalidParameter(
-            f"config file {path}: unknown key {', '.join(unknown)}; known keys: {', '.join(sorted(known))}"
-        )
-    return dict(data)
+    table = data.pop("colony", {})
+    if not isinstance(table, dict):
+        raise InvalidParameter(f"config file {path}: 'colony' must be a table ([colony]) of colony parameters, "
+                               f"got {table!r}")
+    for where, keys in (("", data), ("[colony] ", table)):
+        unknown = sorted(set(keys) - known)
+        if unknown:
+            tables = [k for k in unknown if isinstance(keys[k], dict)]
+            what = f"unknown table [{', '.join(tables)}]" if tables and where == "" else \
+                f"unknown key {where}{', '.join(unknown)}"
+            raise InvalidParameter(f"config file {path}: {what}; known keys (at the top or under [colony]): "
+                                   f"{', '.join(sorted(known))}")
+    twice = sorted(set(data) & set(table))
+    if twice:
+        raise InvalidParameter(f"config file {path}: {', '.join(twice)} given both at the top and under [colony]; "
+                               "keep one")
+    return {**data, **table}
 
 
 def colony_parameters(args: argparse.Namespace) -> dict[str, Any]:

@@ -72,6 +72,10 @@ def parse_movingai(text: str, path: Path) -> np.ndarray:
     header = (lines + [""] * 4)[:4]
     if header[0].split()[:1] != ["type"]:
         raise InvalidMap(f"{path} line 1: expected 'type octile', got {header[0].strip()!r}; {_HEADER_HELP}")
+    if header[0].split()[1:] != ["octile"]:
+        # 'type hex' and other grids have other neighbours: read as octile they would be wrong maps
+        raise InvalidMap(f"{path} line 1: map type {' '.join(header[0].split()[1:])!r} is not supported; antpath "
+                         "reads octile grids only ('type octile', 8 neighbours)")
     size: dict[str, int] = {}
     for number in (2, 3):
         parts = header[number - 1].split()

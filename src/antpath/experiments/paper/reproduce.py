@@ -25,8 +25,11 @@ from typing import Any
 from ...aco.config import STAGE2_READINGS
 from ...aco.presets import PRESETS, TIACO_IMPROVEMENTS
 from ...errors import CampaignError, InvalidParameter
+from ...io import map_inputs
+from ...outputs import check_output
 from ...result import PlanResult
-from ..campaign import CampaignSummary, RunSpec, announce, load_cached, plan_spec, read_rows, run_campaign
+from ..campaign import CampaignSummary, RunSpec, announce, hold_folder, load_cached, plan_spec, read_rows, run_campaign
+from ..rows import file_label
 from . import report
 
 #: the paper-equivalent public grids (the only ones whose optima equal the paper's)
@@ -107,6 +110,7 @@ def reproduce(
     progress: bool | None = None,
     figures: bool = True,
     command: str | None = None,
+    force: bool = False,
 ) -> Reproduction:
     """Run the experiments and write ``report.md``, ``runs.csv``, ``ablation.csv`` and figures.
 
@@ -122,16 +126,44 @@ def reproduce(
         Passed to :func:`antpath.experiments.campaign.run_campaign`.
     command : str, optional
         The command line printed in the report (so it says how to regenerate it).
+    force : bool
+        Replace a ``report.md`` or figure in ``out`` that antpath did not write.
+
+    Raises
+    ------
+    CampaignLocked
+        Another campaign holds ``out``.
+    OutputWriteError
+        ``out`` is a file, lies under one, or cannot be written.
+    OutputExists
+        A report or figure in ``out`` that antpath did not write (without ``force``).
+    InvalidParameter, MapNotFound, InvalidMap
+        A bad preset, seed count or map (before any run).
     """
     maps, algorithms = list(maps), list(algorithms)
     _check(maps, algorithms, seeds)
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    with hold_folder(out):  # one campaign per folder, for the campaigns and the report alike
+        _check_targets(Path(out), maps, force)
+        return _reproduce(maps, algorithms, seeds, Path(out), quick, figures, command,
+                          dict(jobs=jobs, scheduler=scheduler, resume=resume, overwrite=overwrite, progress=progress))
+
+
+def _check_targets(out: Path, maps: Sequence[str], force: bool) -> None:
+    """Refuse, before any run, to replace a report or figure antpath did not write (or an input map)."""
+    inputs = [p for m in maps for p in map_inputs(m)]
+    names = ["report.md"] + [f"{kind}_{file_label(m)}.png" for m in maps
+                             for kind in ("paths", "convergence", "pheromone")]
+    for name in names:
+        check_output(out / name, "--out", inputs=inputs, force=force)
+
+
+def _reproduce(maps: list[str], algorithms: list[str], seeds: int, out: Path, quick: bool, figures: bool,
+               command: str | None, options: dict[str, Any]) -> Reproduction:
+    """The body of :func:`reproduce`, with the folder held and its targets checked."""
     seed_list = list(range(seeds))
     main = main_specs(maps, algorithms, seed_list)
     ablation = ablation_specs(maps, seed_list, ablation_variants(quick))
     runs_csv, ablation_csv = out / "runs.csv", out / "ablation.csv"
-    options = dict(jobs=jobs, scheduler=scheduler, resume=resume, overwrite=overwrite, progress=progress)
     campaigns = [run_campaign(main, runs_csv, label="reproduce: main runs", **options),
                  run_campaign(ablation, ablation_csv, label="reproduce: ablation", **options)]
 
@@ -144,7 +176,7 @@ def reproduce(
 
     written: dict[str, dict[str, str]] = {}
     if figures:
-        announce(f"drawing the figures of {len(maps)} map(s) in {out}", progress)
+        announce(f"drawing the figures of {len(maps)} map(s) in {out}", options["progress"])
         for (m,), rows in report.group(main_rows, "map").items():
             replays = {}
             for (algorithm,), algorithm_rows in report.group(rows, "algorithm").items():
