@@ -10,11 +10,13 @@
   0..65535 and losing precision; OR-tools needs neither.
 - OR-tools works on integers: costs are rounded to millimetres (``SCALE``); the returned
   tour is re-costed in metres and polished with the float local search of :mod:`.nn2opt`.
-  First solution: path cheapest arc; then guided local search, stopped by a solution limit
-  (deterministic: the same instance gives the same tour on any machine speed) with a time
-  limit as a safety net (only when it fires can the result depend on the machine).
-- The result is the better of that and nn2opt, so the yardstick is never worse than the
-  baseline.
+  Two searches, one from OR-tools' path-cheapest-arc construction and one from the nn2opt
+  tour (neither start wins on every instance), each guided local search stopped by a
+  solution limit (deterministic: the same tour on any machine) or half the time limit,
+  whichever comes first. On instances beyond ~30 clusters the time limit is what stops
+  it, and then the result can depend on the machine's speed and load: not bit for bit.
+- The result is the best of those and nn2opt, so the yardstick is never worse than the
+  baseline. It is a strong heuristic, not a bound: the colony can beat it.
 
 Examples
 --------
@@ -74,8 +76,11 @@ def integer_costs(cost: np.ndarray) -> np.ndarray:
 
 
 def ortools_tour(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT,
-                 time_limit_s: float = TIME_LIMIT_S) -> list[int] | None:
+                 time_limit_s: float = TIME_LIMIT_S, start: list[int] | None = None) -> list[int] | None:
     """OR-tools' GTSP tour (dock first), or None when it finds no solution.
+
+    The search starts from ``start`` (a tour, dock first) when given, else from OR-tools'
+    path-cheapest-arc construction.
 
     Examples
     --------
@@ -86,8 +91,7 @@ def ortools_tour(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT,
     """
     from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
-    n = instance.n_nodes
-    manager = pywrapcp.RoutingIndexManager(n, 1, 0)
+    manager = pywrapcp.RoutingIndexManager(instance.n_nodes, 1, 0)
     routing = pywrapcp.RoutingModel(manager)
     # a matrix, not a Python callback: the search never calls back into Python
     routing.SetArcCostEvaluatorOfAllVehicles(routing.RegisterTransitMatrix(integer_costs(instance.cost).tolist()))
@@ -99,7 +103,12 @@ def ortools_tour(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT,
     params.local_search_metaheuristic = routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
     params.solution_limit = solution_limit
     params.time_limit.FromMilliseconds(int(time_limit_s * 1000))
-    solution = routing.SolveWithParameters(params)
+    if start is None:
+        solution = routing.SolveWithParameters(params)
+    else:
+        routing.CloseModelWithParameters(params)
+        initial = routing.ReadAssignmentFromRoutes([[manager.NodeToIndex(int(t)) for t in start[1:]]], True)
+        solution = routing.SolveFromAssignmentWithParameters(initial, params)
     if solution is None:
         return None
     tour, index = [], routing.Start(0)
@@ -111,10 +120,12 @@ def ortools_tour(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT,
 
 def solve_yardstick(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT,
                     time_limit_s: float = TIME_LIMIT_S) -> OrderResult:
-    """Exact when it fits, else the better of OR-tools (polished) and nn2opt.
+    """Exact when it fits, else the best of nn2opt and two polished OR-tools searches.
 
-    ``method`` says which: ``yardstick-exact``, ``yardstick-ortools`` or ``yardstick-nn2opt``
-    (OR-tools did not beat the baseline).
+    The two searches start from OR-tools' own construction and from the nn2opt tour, each
+    with ``solution_limit`` and half of ``time_limit_s`` (neither start wins everywhere).
+    ``method`` says which tour won: ``yardstick-exact``, ``yardstick-ortools`` or
+    ``yardstick-nn2opt`` (OR-tools did not beat the baseline).
 
     Raises
     ------
@@ -134,15 +145,14 @@ def solve_yardstick(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT
         return result
     baseline = solve_nn2opt(instance)
     t0 = time.perf_counter()
-    tour = ortools_tour(instance, solution_limit, time_limit_s)
-    parameters = {"solution_limit": solution_limit, "time_limit_s": time_limit_s, "scale": SCALE}
-    method, cost = "yardstick-nn2opt", baseline.cost
-    if tour is not None:
-        tour = local_search(instance, tour)
-        if instance.tour_cost(tour) < baseline.cost:
-            method, cost = "yardstick-ortools", instance.tour_cost(tour)
-    if method == "yardstick-nn2opt":
-        tour = baseline.tour
+    method, tour, cost = "yardstick-nn2opt", baseline.tour, baseline.cost
+    for start in (None, baseline.tour):
+        found = ortools_tour(instance, solution_limit, time_limit_s / 2, start)
+        if found is not None:
+            found = local_search(instance, found)
+            if instance.tour_cost(found) < cost - 1e-9:
+                method, tour, cost = "yardstick-ortools", found, instance.tour_cost(found)
     seconds = time.perf_counter() - t0 + baseline.seconds
+    parameters = {"solution_limit": solution_limit, "time_limit_s": time_limit_s, "scale": SCALE}
     return OrderResult(method, tour, cost, seconds, compile_seconds=baseline.compile_seconds,
                        parameters=parameters)
