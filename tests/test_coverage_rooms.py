@@ -77,3 +77,12 @@ def test_labels_of_another_shape():
 def test_bad_rooms_value():
     with pytest.raises(InvalidParameter):
         segment_rooms(two_rooms(), 3.5)
+
+
+def test_large_rooms_are_cleaned_zone_by_zone():
+    space = configuration_space(GridMap(np.zeros((200, 400), bool), resolution=0.05), robot_radius_m=0.15)
+    whole = segment_rooms(space, "none", max_room_m2=None)
+    zones = segment_rooms(space, "none", max_room_m2=60.0)  # a 20 x 10 m hall, 24,000-cell zones
+    assert whole.max() == 1 and 4 <= zones.max() <= 9
+    assert ((zones > 0) == space.reachable).all()
+    assert np.bincount(zones.ravel())[1:].max() <= 2 * 24_000

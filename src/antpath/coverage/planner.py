@@ -39,7 +39,7 @@ from .evaluate import evaluate, path_length_cells, rotations
 from .lanes import VARIANTS, lane_spacing, place_lanes, sweep_path
 from .order.instance import GTSPInstance, OrderResult
 from .result import CoverResult
-from .rooms import segment_rooms
+from .rooms import MAX_ROOM_M2, segment_rooms
 from .space import configuration_space
 from .transit import MaskGraph
 
@@ -63,7 +63,8 @@ class _Clock:
 def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, tool_width_m=None,
           tool_width=None, keepout=None, rooms="auto", sweep_angle="auto", edges: bool = False,
           order: str = "aco", seed: int | None = None, lane_overlap: float = 0.1, speed_mps: float = 0.3,
-          turn_speed_radps: float = 0.52, yardstick: bool = True, **order_parameters) -> CoverResult:
+          turn_speed_radps: float = 0.52, yardstick: bool = True, max_room_m2: float | None = MAX_ROOM_M2,
+          **order_parameters) -> CoverResult:
     """Plan a cleaning path over every reachable cell of ``grid``, from the dock and back.
 
     Parameters
@@ -78,6 +79,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     keepout : mask, path or GridMap, optional
         Forbidden cells (Nav2 keepout mask or any map of the same shape).
     rooms : "auto", "none", labels path or int array
+        See :func:`antpath.coverage.rooms.segment_rooms`.
     sweep_angle : "auto", 0 or 90
         Lane direction per room (0 = along x, 90 = along y); ``auto`` picks per room the one
         whose cells, each swept one way, take less time (length / speed + rotation / turn
@@ -91,6 +93,8 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
         Fraction of the tool's swath shared by neighbouring lanes (default 0.1).
     speed_mps, turn_speed_radps : float
         For the execution time.
+    max_room_m2 : float or None
+        Rooms above this area are cleaned zone by zone (default 60 m^2; None: never).
     yardstick : bool
         Also solve every instance with the yardstick for ``yardstick_cost`` (its time is
         reported as ``stage_seconds["yardstick"]``, outside ``seconds``).
@@ -124,7 +128,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
         space = configuration_space(grid, start, robot_radius=robot_radius, robot_radius_m=robot_radius_m,
                                     tool_width=tool_width, tool_width_m=tool_width_m, keepout=keepout)
     with clock("rooms"):
-        labels = segment_rooms(space, rooms)
+        labels = segment_rooms(space, rooms, max_room_m2=max_room_m2)
     spacing = lane_spacing(space.radius, space.tool_width, lane_overlap)
     sweeps, cell_labels = _sweeps(space, labels, angles, spacing, speed_mps, turn_speed_radps, clock)
     with clock("cost_matrix"):
@@ -148,7 +152,8 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
                   lane_spacing_cells=spacing, lane_overlap=lane_overlap, rooms=rooms if isinstance(rooms, str) else "labels",
                   sweep_angle=sweep_angle, room_angles=[s.angle for s in sweeps], edges=edges, order=order,
                   speed_mps=speed_mps, turn_speed_radps=turn_speed_radps, keepout=keepout is not None,
-                  start_is_default=space.start_is_default, yardstick=yardstick, **order_parameters)
+                  start_is_default=space.start_is_default, yardstick=yardstick, max_room_m2=max_room_m2,
+                  **order_parameters)
     return CoverResult(
         path=path, segments=segments, coverage=m.coverage, coverage_free=m.coverage_free, overlap=m.overlap,
         length_m=m.length_m, rotations_30=m.rotations_30, total_rotation_rad=m.total_rotation_rad,

@@ -34,8 +34,14 @@ from scipy import ndimage
 from ..errors import InvalidMap, InvalidParameter, RoomLabelsMismatch
 from .space import FOUR, Space
 
+#: rooms above this area are cleaned zone by zone (see :func:`segment_rooms`)
+MAX_ROOM_M2 = 60.0
+#: ... but zones hold at least this many cells
+MIN_ZONE_CELLS = 20_000
 
-def segment_rooms(space: Space, rooms="auto", *, door_width_m: float = 1.0, min_room_m2: float = 1.0) -> np.ndarray:
+
+def segment_rooms(space: Space, rooms="auto", *, door_width_m: float = 1.0, min_room_m2: float = 1.0,
+                  max_room_m2: float | None = MAX_ROOM_M2) -> np.ndarray:
     """Room labels 1..k on the reachable cells (0 elsewhere).
 
     Parameters
@@ -48,6 +54,10 @@ def segment_rooms(space: Space, rooms="auto", *, door_width_m: float = 1.0, min_
         resolution 1.
     min_room_m2 : float
         Smaller rooms are merged into a neighbour.
+    max_room_m2 : float or None
+        Larger rooms are cut into square zones of about this area, and at least
+        ``MIN_ZONE_CELLS`` cells (a warehouse hall is cleaned zone by zone; it also bounds
+        the ordering problem and its cost matrix). None keeps them whole.
 
     Raises
     ------
@@ -70,13 +80,35 @@ def segment_rooms(space: Space, rooms="auto", *, door_width_m: float = 1.0, min_
     if isinstance(rooms, str) and rooms == "auto":
         labels = _watershed(space, door_width_m / 2 / res)
     elif isinstance(rooms, str) and rooms == "none":
-        return reachable.astype(np.int64)
+        labels = reachable.astype(np.int64)
     elif isinstance(rooms, (str, Path, np.ndarray, list)):
         labels = _given(rooms, space)
     else:
         raise InvalidParameter(f"rooms must be 'auto', 'none', a labels image path or an int array, got {rooms!r}")
-    labels = _split_pieces(np.where(reachable, labels, 0))
-    return _merge_small(labels, max(1, int(round(min_room_m2 / res**2))))
+    min_cells = max(1, int(round(min_room_m2 / res**2)))
+    labels = _merge_small(_split_pieces(np.where(reachable, labels, 0)), min_cells)
+    if max_room_m2 is not None:
+        # never below MIN_ZONE_CELLS: the zones bound the work, maps without a metric scale too
+        labels = _zones(labels, max(MIN_ZONE_CELLS, 4 * min_cells, int(round(max_room_m2 / res**2))), min_cells)
+    return labels
+
+
+def _zones(labels: np.ndarray, max_cells: int, min_cells: int) -> np.ndarray:
+    """Cut rooms over ``max_cells`` into square zones (then pieces, small ones merged)."""
+    sizes = np.bincount(labels.ravel())
+    if len(sizes) < 2 or sizes[1:].max() <= max_cells:
+        return labels
+    side = int(np.ceil(np.sqrt(max_cells)))
+    rows, cols = np.indices(labels.shape)
+    tile = (rows // side) * (labels.shape[1] // side + 1) + cols // side + 1
+    big = np.flatnonzero(sizes > max_cells)
+    big = big[big > 0]
+    # each big room's cells get a label per (room, tile); other rooms keep theirs
+    key = np.where(np.isin(labels, big), labels * (tile.max() + 1) + tile, labels * (tile.max() + 1))
+    _, dense = np.unique(np.where(labels > 0, key, -1), return_inverse=True)
+    dense = dense.reshape(labels.shape)
+    dense = np.where(labels > 0, dense, 0)
+    return _merge_small(_split_pieces(dense), min_cells)
 
 
 def _watershed(space: Space, half_door: float) -> np.ndarray:

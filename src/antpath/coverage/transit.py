@@ -36,8 +36,9 @@ MOVE_LENGTH = np.array([1.0 if dr == 0 or dc == 0 else SQRT2 for dr, dc in MOVES
 
 
 @njit(cache=True)
-def bucket_dijkstra(nbr, length, source, target, dist, pred, settled):  # pragma: no cover - compiled
-    """Distances from ``source`` (stops once ``target`` >= 0 is settled); fills dist, pred."""
+def bucket_dijkstra(nbr, length, source, is_target, n_targets, dist, pred, settled):  # pragma: no cover
+    """Distances from ``source``, stopping once ``n_targets`` cells with ``is_target`` are
+    settled (all of them when n_targets <= 0 is not reached); fills dist and pred."""
     n = nbr.shape[0]
     dist[:] = np.inf
     pred[:] = -1
@@ -60,8 +61,10 @@ def bucket_dijkstra(nbr, length, source, target, dist, pred, settled):  # pragma
             if settled[u] or int(dist[u]) != k:
                 continue  # a stale entry: u was improved into an earlier bucket
             settled[u] = True
-            if u == target:
-                return
+            if is_target[u]:
+                n_targets -= 1
+                if n_targets == 0:
+                    return
             for d in range(8):
                 v = nbr[u, d]
                 if v < 0 or settled[v]:
@@ -84,8 +87,13 @@ def many_sources(nbr, length, sources, targets, out):  # pragma: no cover - comp
     dist = np.empty(n)
     pred = np.empty(n, np.int64)
     settled = np.empty(n, np.bool_)
+    is_target = np.zeros(n, np.bool_)
+    for j in range(targets.shape[0]):
+        is_target[targets[j]] = True
+    n_targets = int(is_target.sum())
     for i in range(sources.shape[0]):
-        bucket_dijkstra(nbr, length, sources[i], -1, dist, pred, settled)
+        # the search stops once every target is settled: transits to a nearby room are cheap
+        bucket_dijkstra(nbr, length, sources[i], is_target, n_targets, dist, pred, settled)
         for j in range(targets.shape[0]):
             out[i, j] = dist[targets[j]]
 
@@ -161,7 +169,9 @@ class MaskGraph:
             return np.array([a], np.int64).reshape(1, 2)
         n = self.n_nodes
         dist, pred, settled = np.empty(n), np.empty(n, np.int64), np.empty(n, np.bool_)
-        bucket_dijkstra(self.nbr, MOVE_LENGTH, na, nb, dist, pred, settled)
+        is_target = np.zeros(n, np.bool_)
+        is_target[nb] = True
+        bucket_dijkstra(self.nbr, MOVE_LENGTH, na, is_target, 1, dist, pred, settled)
         if not math.isfinite(dist[nb]):
             raise NoPath(f"no transit from {tuple(a)} to {tuple(b)} on the reachable cells")
         chain = [nb]
