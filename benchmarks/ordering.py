@@ -5,7 +5,9 @@ Instances come from :func:`antpath.coverage.order.generate.coverage_instance` (r
 doors, strip cells, 4 or 8 sweep variants per cell, asymmetric transits). Per instance: the
 yardstick's cost, nn2opt's cost and gap, the colony's median / min / max cost over seeds
 and its median gap, and median times (compile time apart). With ``--ablation``, a second
-table: the colony's median gap with each rule switched off in turn.
+table: the colony's median gap with each rule switched in turn (adaptive rho on, the
+others off; the defaults have adaptive rho off, the rest on), and the same without the
+local search, where the pheromone rules carry the whole search.
 
     python benchmarks/ordering.py [--sizes 10,20,40,60,90,120] [--variants 4,8] [--seeds 10]
                                   [--ablation] [--time-limit 10] [--set beta=3 ...]
@@ -23,12 +25,12 @@ from antpath.coverage.order.colony import ensure_compiled
 from antpath.coverage.order.generate import coverage_instance
 from antpath.coverage.order.solve import solve_order
 
+#: one rule switched at a time, from the defaults (adaptive rho off, the rest on)
 ABLATION = {
     "default": {},
-    "adaptive_rho off": {"adaptive_rho": False},
+    "adaptive_rho on": {"adaptive_rho": True},
     "high_quality off": {"high_quality": False},
     "weakening off": {"weakening": False},
-    "local_search off": {"local_search": False},
 }
 
 
@@ -72,7 +74,9 @@ def main_table(instances, seeds: int, params: dict, time_limit: float) -> dict:
 
 def ablation_table(instances, refs: dict, seeds: int, params: dict) -> None:
     names = list(ABLATION)
-    print("\n| clusters | variants | " + " | ".join(f"{n} gap %" for n in names) + " |")
+    title = "local search off" if params.get("local_search") is False else "local search on"
+    print(f"\n{title}: median gap % to the yardstick over {seeds} seeds\n")
+    print("| clusters | variants | " + " | ".join(names) + " |")
     print("|---|---|" + "---|" * len(names))
     totals = {n: [] for n in names}
     for key, inst in instances.items():
@@ -106,6 +110,7 @@ def main() -> None:
     refs = main_table(instances, args.seeds, params, args.time_limit)
     if args.ablation:
         ablation_table(instances, refs, args.seeds, params)
+        ablation_table(instances, refs, args.seeds, params | {"local_search": False})
     print(f"\ntotal {time.perf_counter() - t0:.0f} s")
 
 

@@ -103,11 +103,11 @@ def expected_rho(history, rho0, n_ta, n_tb, n_max, ta, tb):
 
 def test_adaptive_rho_follows_formula_6():
     inst = random_instance(2, 5, 2)
-    r = solve_order(inst, "aco", seed=3, iterations=40, rho=0.3, n_ta=10, n_tb=30)
+    r = solve_order(inst, "aco", seed=3, iterations=40, rho=0.3, n_ta=10, n_tb=30, adaptive_rho=True)
     rho = [h["rho"] for h in r.history]
     assert rho == pytest.approx(expected_rho(r.history, 0.3, 10, 30, 40, 3, 3))
     assert rho[:10] == [0.3] * 10 and min(rho[10:30]) < 1e-5 and max(rho[30:]) > 0.9  # all three stages
-    fixed = solve_order(inst, "aco", seed=3, iterations=40, rho=0.3, adaptive_rho=False)
+    fixed = solve_order(inst, "aco", seed=3, iterations=40, rho=0.3)  # the default: fixed rho
     assert {h["rho"] for h in fixed.history} == {0.3}
 
 

@@ -10,7 +10,11 @@ rho is; the base deposit is the iteration-best ant's Q / L, and pheromone is kep
 MMAS's bounds [tau_min, tau_max], tau_max = Q / L_best (that fixed point), tau_min from
 ``p_best`` (Stuetzle and Hoos 2000). tau starts at Q / L of the nearest-neighbour tour.
 
-Rules with ablation switches, each changing exactly one thing:
+Rules with ablation switches, each changing exactly one thing (defaults: adaptive_rho off,
+high_quality on, weakening on, local_search on: the best measured, see docs/ordering.md;
+formula 6's printed stage 2, rho0**n, all but stops evaporation and deposit for the middle
+of the run, which costs quality when no local search repairs the tours, and is neutral with
+it):
 
 - ``adaptive_rho``: rho follows formula 6 (the project's
   :class:`antpath.aco.rules.AdaptiveEvaporation`, printed stage-2 reading, rho0 = ``rho``)
@@ -69,7 +73,7 @@ class ColonyParams:
     stagnation_a: int = 3
     stagnation_b: int = 3
     weaken_after: int = 0  # formula 9 after this iteration; 0 = nTb
-    adaptive_rho: bool = True
+    adaptive_rho: bool = False  # formula 6: off by default, see the module docstring
     high_quality: bool = True
     weakening: bool = True
     local_search: bool = True
