@@ -38,12 +38,14 @@ from antpath.errors import (
     MapNotFound,
     MapTooLarge,
     NoPath,
+    OutputExists,
     OutsideMap,
     StartOccupied,
 )
 from antpath.grid import GridMap
 from antpath.io import _files
 from antpath.metrics import validate_path
+from antpath.outputs import check_output
 from antpath.planner import algorithm_names, colony_presets
 from conftest import assert_one_line_error
 
@@ -65,6 +67,14 @@ def _png_header(width: int, height: int) -> bytes:
 
     return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)) \
         + chunk(b"IEND", b"")
+
+
+def _png_bytes(pixels) -> bytes:
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    Image.fromarray(np.asarray(pixels, dtype=np.uint8)).save(buffer, format="PNG")
+    return buffer.getvalue()
 
 
 def _pgm(pixels) -> bytes:
@@ -219,11 +229,66 @@ CASES: dict[str, Case] = {
                                 ["directional must be true or false"],
                                 {"ok.txt": OPEN, "c.toml": '[colony]\ndirectional = "yes"\n'}),
     "config-colony-not-a-table": Case(["ok.txt", "--algorithm", "aco", "--config", "{tmp}/c.toml"], None,
-                                      ["unknown key colony"], {"ok.txt": OPEN, "c.toml": "colony = 5\n"}),
+                                      ["'colony' must be a table"], {"ok.txt": OPEN, "c.toml": "colony = 5\n"}),
     "config-for-an-exact-planner": Case(["ok.txt", "--algorithm", "astar", "--config", "{tmp}/c.toml"], None,
                                         ["astar is exact and takes no colony parameters"],
                                         {"ok.txt": OPEN, "c.toml": "ants = 5\n"}),
 }
+
+# issue 9: inputs that were silently ignored, misread or misreported (docs/errors.md, "Issue 9")
+WALL = "0 0 1 0 0\n" * 5  # a wall down column 2: with radius 1, columns 1 and 3 are within reach of it
+PHOTO = b"\x89PNG\r\n\x1a\n a holiday photo"
+ISSUE_9: dict[str, Case] = {
+    "start-unicode-digits": Case(["ok.txt", "--start", "\u0663,\u0664"], InvalidParameter, ["start", "integers"],
+                                 {"ok.txt": OPEN}, api=_plan_on(start=("\u0663", "\u0664"))),
+    "start-underscore-digits": Case(["ok.txt", "--start", "1_0,1"], InvalidParameter, ["start", "integers"],
+                                    {"ok.txt": OPEN}, api=_plan_on(start=("1_0", 1))),
+    "map-type-hex": Case(["m.map"], InvalidMap, ["m.map line 1", "'hex'", "octile"],
+                         {"m.map": "type hex\nheight 1\nwidth 2\nmap\n..\n"}),
+    "connectivity-4-corner-cutting": Case(["ok.txt", "--connectivity", "4", "--corner-cutting"], InvalidParameter,
+                                          ["corner cutting", "connectivity 4"], {"ok.txt": OPEN},
+                                          api=_plan_on(connectivity=4, corner_cutting=True)),
+    "threshold-on-a-text-map": Case(["ok.txt", "--threshold", "0.3"], InvalidParameter, ["--threshold", "image"],
+                                    {"ok.txt": OPEN}, api=lambda tmp: antpath.load_map(tmp / "ok.txt", threshold=0.3)),
+    "unknown-as-free-on-a-text-map": Case(["ok.txt", "--unknown-as-free"], InvalidParameter,
+                                          ["--unknown-as-free", "ROS"], {"ok.txt": OPEN},
+                                          api=lambda tmp: antpath.load_map(tmp / "ok.txt", unknown_as_free=True)),
+    "robot-radius-m-without-resolution": Case(["ok.txt", "--robot-radius-m", "0.3"], InvalidParameter,
+                                              ["needs the map's resolution", "--resolution", "--robot-radius"],
+                                              {"ok.txt": OPEN}, api=_plan_on(robot_radius_m=0.3)),
+    "resolution-not-positive": Case(["ok.txt", "--resolution", "0"], InvalidParameter, ["resolution must be a positive"],
+                                    {"ok.txt": OPEN}, api=lambda tmp: antpath.load_map(tmp / "ok.txt", resolution=0)),
+    "resolution-contradicts-ros": Case(["r.yaml", "--resolution", "0.1"], InvalidParameter,
+                                       ["declares resolution 0.05", "drop --resolution"],
+                                       {"r.yaml": "image: r.pgm\nresolution: 0.05\n", "r.pgm": PGM},
+                                       api=lambda tmp: antpath.load_map(tmp / "r.yaml", resolution=0.1)),
+    "start-within-robot-radius": Case(["w.txt", "--start", "0,1", "--goal", "4,0", "--robot-radius", "1"],
+                                      StartOccupied, ["start 0,1 is free but within the robot radius",
+                                                      "nearest cell clear of it is 0,0"],
+                                      {"w.txt": WALL}, api=_plan_on(WALL, start=(0, 1), goal=(4, 0), robot_radius=1)),
+    "default-start-blocked": Case(["c.txt"], StartOccupied, ["the default start 0,0", "--start ROW,COL", "nearest free cell"],
+                                  {"c.txt": "1 0\n0 0\n"}, api=_plan_on("1 0\n0 0")),
+    "no-optimum-for-an-exact-planner": Case(["ok.txt", "--algorithm", "astar", "--no-optimum"], None,
+                                            ["--no-optimum", "exact"], {"ok.txt": OPEN}),
+    "plot-over-the-map": Case(["m.png", "--plot", "{tmp}/m.png", "--force"], OutputExists, ["is an input of this run"],
+                              {"m.png": _png_bytes([[0, 0], [0, 0]])},
+                              api=lambda tmp: check_output(tmp / "m.png", "--plot", inputs=[tmp / "m.png"], force=True)),
+    "plot-over-a-foreign-file": Case(["ok.txt", "--plot", "{tmp}/fig.png"], OutputExists,
+                                     ["exists and antpath did not write it", "--force"],
+                                     {"ok.txt": OPEN, "fig.png": PHOTO},
+                                     api=lambda tmp: check_output(tmp / "fig.png", "--plot")),
+    "save-map-over-a-file": Case(["ok.txt"], OutputExists, ["save_map", "exists", "force=True"], {"ok.txt": OPEN},
+                                 api=lambda tmp: antpath.save_map(GridMap(np.zeros((2, 2), dtype=bool)), tmp / "ok.txt")),
+    "config-unknown-table": Case(["ok.txt", "--algorithm", "aco", "--config", "{tmp}/c.toml"], None,
+                                 ["unknown table [colour]"], {"ok.txt": OPEN, "c.toml": "[colour]\nred = 1\n"}),
+    "config-key-twice": Case(["ok.txt", "--algorithm", "aco", "--config", "{tmp}/c.toml"], None,
+                             ["ants given both at the top and under [colony]"],
+                             {"ok.txt": OPEN, "c.toml": "ants = 5\n[colony]\nants = 6\n"}),
+    "config-unknown-key-in-colony": Case(["ok.txt", "--algorithm", "aco", "--config", "{tmp}/c.toml"], None,
+                                         ["unknown key [colony] colour"],
+                                         {"ok.txt": OPEN, "c.toml": "ants = 5\n[colony]\ncolour = 6\n"}),
+}
+CASES.update(ISSUE_9)
 
 # once bugs outside the loaders (docs/errors.md, "Fixed"): each case with the fix it got
 FIXED: dict[str, tuple[Case, str]] = {
@@ -274,7 +339,7 @@ FIXED: dict[str, tuple[Case, str]] = {
 CASES.update({name: case for name, (case, _fix) in FIXED.items()})
 #: fixed cases that only the API can receive (the CLI parses these inputs itself)
 _CLI_OK = {"start-infinite", "algorithm-not-a-string", "robot-radius-text", "gridmap-ragged-rows",
-           "gridmap-resolution-text"}
+           "gridmap-resolution-text", "save-map-over-a-file"}
 
 
 def _setup(tmp: Path, case: Case) -> list[str]:
