@@ -105,10 +105,7 @@ def _zones(labels: np.ndarray, max_cells: int, min_cells: int) -> np.ndarray:
     big = big[big > 0]
     # each big room's cells get a label per (room, tile); other rooms keep theirs
     key = np.where(np.isin(labels, big), labels * (tile.max() + 1) + tile, labels * (tile.max() + 1))
-    _, dense = np.unique(np.where(labels > 0, key, -1), return_inverse=True)
-    dense = dense.reshape(labels.shape)
-    dense = np.where(labels > 0, dense, 0)
-    return _merge_small(_split_pieces(dense), min_cells)
+    return _merge_small(_split_pieces(_dense(np.where(labels > 0, key, 0))), min_cells)
 
 
 def _watershed(space: Space, half_door: float) -> np.ndarray:
@@ -164,7 +161,7 @@ def _read_labels(path: Path) -> np.ndarray:
     # every distinct colour is a room
     flat = pixels.reshape(-1, 3).astype(np.int64)
     key = (flat[:, 0] << 16) | (flat[:, 1] << 8) | flat[:, 2]
-    _, inverse = np.unique(key, return_inverse=True)
+    _, inverse = np.unique(key, return_inverse=True)  # colours are sparse 24-bit keys: sort them
     return inverse.reshape(pixels.shape[:2]) + 1
 
 
@@ -183,24 +180,35 @@ def _split_pieces(labels: np.ndarray) -> np.ndarray:
 
 def _merge_small(labels: np.ndarray, min_cells: int) -> np.ndarray:
     """Merge rooms under ``min_cells`` into the neighbour with the longest shared border."""
+    labels = labels.copy()
+    sizes = np.bincount(labels.ravel())
+    sizes[0] = 0
+    boxes = [None, *ndimage.find_objects(labels)]
     while True:
-        sizes = np.bincount(labels.ravel())
-        sizes[0] = 0
         live = np.flatnonzero(sizes)
         small = live[sizes[live] < min_cells]
         if len(live) <= 1 or len(small) == 0:
             break
         k = int(small[np.argmin(sizes[small])])
-        box = _grow(ndimage.find_objects(labels, max_label=k)[k - 1], labels.shape)
+        box = _grow(boxes[k], labels.shape)
         part = labels[box]
         ring = ndimage.binary_dilation(part == k, FOUR) & (part != k) & (part > 0)
         if not ring.any():  # an island: nothing to merge into (cannot happen on one component)
-            break
+            sizes[k] = min_cells  # leave it as it is
+            continue
         target = int(np.bincount(part[ring]).argmax())
         part[part == k] = target
-    _, dense = np.unique(labels, return_inverse=True)
-    dense = dense.reshape(labels.shape)
-    return dense if labels.min() == 0 else dense + 1
+        sizes[target] += sizes[k]
+        sizes[k] = 0
+        boxes[target] = tuple(slice(min(a.start, b.start), max(a.stop, b.stop)) for a, b in zip(boxes[target], boxes[k]))
+    return _dense(labels)
+
+
+def _dense(labels: np.ndarray) -> np.ndarray:
+    """Labels renumbered 1..k in order (0 stays 0); bincount, not a sort."""
+    present = np.bincount(labels.ravel()) > 0
+    present[0] = True
+    return (np.cumsum(present) - 1)[labels]
 
 
 def _grow(box: tuple[slice, slice], shape: tuple[int, int]) -> tuple[slice, slice]:
