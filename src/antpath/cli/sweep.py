@@ -71,7 +71,8 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--algorithms", type=_names, default=["tiaco"], metavar="NAME,...",
                    help="colony presets (default: tiaco)")
     p.add_argument("--seeds", type=int, default=20, metavar="N", help="seeds 0..N-1 per cell (default 20)")
-    p.add_argument("--jobs", type=int, default=1, metavar="N", help="local worker processes (default 1)")
+    p.add_argument("--jobs", type=int, default=1, metavar="N",
+                   help="local worker processes (default 1; 0 = one per CPU core; at most the cores and the runs)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                    help="run on a dask.distributed scheduler ('local' starts one; needs antpath[dask])")
     p.add_argument("--out", default="antpath-out/sweep", metavar="DIR",
@@ -127,12 +128,13 @@ def run_sweep(args: argparse.Namespace) -> int:
     """
     from ..experiments.sweep import METRICS, parse_axis, sweep, sweep_table
 
-    if args.jobs < 1:
-        raise InvalidParameter(f"--jobs must be >= 1, got {args.jobs}")
+    if args.jobs < 0:
+        raise InvalidParameter(f"--jobs must be >= 0 (0 = one per core), got {args.jobs}")
     axes = [parse_axis(text) for text in args.param]
     if not axes:
         raise InvalidParameter("give at least one --param NAME=V1,V2,... (e.g. --param beta=1,3,5,7)")
     base = colony_parameters(args)
+    # the runner holds --out while the sweep's campaign runs (one campaign per folder)
     done = sweep(args.maps, args.algorithms, axes, seeds=args.seeds, out=args.out, base=base,
                  jobs=args.jobs, scheduler=args.scheduler, resume=args.resume, overwrite=args.overwrite,
                  progress=False if args.no_progress else None, figures=not args.no_figures,

@@ -134,10 +134,13 @@ def run_tune(args: argparse.Namespace) -> int:
     InvalidParameter, OutputExists, CampaignError
         Bad options or outputs (``main`` prints them as one line, exit 2).
     """
+    from ..experiments.campaign import clamp_jobs
     from ..experiments.tune import headline, tune
 
+    # bounded by the cores and the trials, as every campaign command (< 1: tune() says why)
+    jobs = clamp_jobs(args.jobs, max(args.trials, 1)) if args.jobs >= 1 else args.jobs
     done = tune(args.train, args.test, preset=args.preset, trials=args.trials, train_seeds=args.train_seeds,
-                test_seeds=args.test_seeds, budget=args.budget, seed=args.seed, out=args.out, jobs=args.jobs,
+                test_seeds=args.test_seeds, budget=args.budget, seed=args.seed, out=args.out, jobs=jobs,
                 scheduler=args.scheduler, resume=args.resume, overwrite=args.overwrite,
                 progress=False if args.no_progress else None, evaluate=not args.no_evaluate,
                 presets=args.presets, command=command_line(args))

@@ -40,6 +40,7 @@ import numpy as np
 from ..aco.config import ColonyConfig
 from ..aco.presets import PRESETS
 from ..errors import InvalidParameter, OutputExists
+from ..outputs import check_output_folder
 from .campaign import CampaignSummary, RunSpec, announce, load_cached, read_rows, run_campaign
 
 #: the paper's names for some colony parameters
@@ -374,13 +375,17 @@ def output_folder(out: str | os.PathLike, option: str = "--out") -> Path:
     ------
     OutputExists
         When ``out`` (or a parent) is a file.
+    OutputWriteError
+        When the folder cannot be created or written (``/proc/x``, ``/sys/kernel``).
     """
     path = Path(out)
     try:
         path.mkdir(parents=True, exist_ok=True)
     except (FileExistsError, NotADirectoryError):
         raise OutputExists(f"{option} {path} is a file, not a folder; name a folder for the outputs") from None
-    return path
+    except OSError:
+        pass  # not writable (/proc, /sys, permissions): check_output_folder says so in one line
+    return check_output_folder(path, option)
 
 
 def check_ours(path: Path) -> None:

@@ -54,6 +54,7 @@ from .campaign import (
     RowWriter,
     RunSpec,
     execute,
+    hold_folder,
     load_cached,
     read_rows,
     run_campaign,
@@ -929,13 +930,14 @@ def tune(
     """
     _check(preset, trials=trials, train_seeds=train_seeds, test_seeds=test_seeds, budget=budget, jobs=jobs)
     out = output_folder(out)
-    files = _prepare(out, resume, overwrite)
-    default_train, default_test = default_entries()
-    train_p, test_p = split(list(train or default_train), list(test or default_test), out / "maps")
-    study = open_study(files["study.journal"], seed, resume)
-    seeds = list(range(train_seeds))
-    ran = run_trials(study, train_p, preset=preset, trials=trials, seeds=seeds, budget=budget,
-                     trials_csv=files["trials.csv"], jobs=jobs, progress=progress, record=record)
+    with hold_folder(out):  # one study per folder, from its files to its trials (the evaluation's runner holds it too)
+        files = _prepare(out, resume, overwrite)
+        default_train, default_test = default_entries()
+        train_p, test_p = split(list(train or default_train), list(test or default_test), out / "maps")
+        study = open_study(files["study.journal"], seed, resume)
+        seeds = list(range(train_seeds))
+        ran = run_trials(study, train_p, preset=preset, trials=trials, seeds=seeds, budget=budget,
+                         trials_csv=files["trials.csv"], jobs=jobs, progress=progress, record=record)
     done = _best(study, files, out, preset, budget, ran, seed=seed, train=train_p, test=test_p)
     params = done.params
     test_seed_list = list(range(test_seeds))
