@@ -108,7 +108,8 @@ MAP is a map file, read by its extension (.txt/.dat/.csv 0-1 grid, .npy array,
 .png/.pgm/.bmp image, MovingAI .map, ROS map_server .yaml; see docs/maps.md),
 or the name of a bundled map (demo20, demo30). Cells are ROW,COL, zero-based,
 row 0 at the top. Moves are 8-connected without corner cutting unless told
-otherwise; lengths are in cells (1 straight, sqrt 2 diagonal)."""
+otherwise; lengths are in cells (1 straight, sqrt 2 diagonal), and in metres
+beside them when the map has a resolution (a ROS map, or --resolution)."""
 
 PLAN_EPILOG = f"""\
 {EXIT_CODES_HELP}
@@ -214,11 +215,15 @@ def _format_number(x: float | None, digits: int = 4) -> str:
 
 
 def format_table(map_label: str, grid: GridMap, results: Sequence[PlanResult]) -> str:
-    """The human-readable table: one row per planner."""
-    header = ("map", "size", "algorithm", "found", "length", "optimal", "gap %", "turns", "seconds", "seed")
+    """The human-readable table: one row per planner; lengths also in metres when the map has a resolution."""
+    metres = bool(grid.resolution_declared)
+    header = ("map", "size", "algorithm", "found", "length", "optimal", *(("length m", "optimal m") if metres else ()),
+              "gap %", "turns", "seconds", "seed")
     rows = [header]
     for r in results:
         gap = r.gap
+        in_metres = (_format_number(r.length * grid.resolution if r.found else None, 2),
+                     _format_number(None if r.optimal_length is None else r.optimal_length * grid.resolution, 2))
         rows.append((
             map_label,
             f"{grid.height}x{grid.width}",
@@ -226,6 +231,7 @@ def format_table(map_label: str, grid: GridMap, results: Sequence[PlanResult]) -
             "yes" if r.found else "no",
             _format_number(r.length if r.found else None),
             _format_number(r.optimal_length),
+            *(in_metres if metres else ()),
             "-" if gap is None else f"{100 * gap:.2f}",
             str(r.turns) if r.found else "-",
             f"{r.seconds:.3f}",
@@ -307,7 +313,9 @@ def _draw(args: argparse.Namespace, original: GridMap, results: list[PlanResult]
             print(f"{PROG}: --animate: start equals goal, the colony has no iterations to draw; "
                   "no GIF written", file=sys.stderr)
         else:
-            write_for_cli(grid, recorder.frames(results[0]), args.animate)
+            frames = recorder.frames(results[0])
+            print(f"{PROG}: drawing {len(frames)} frames into {args.animate}", file=sys.stderr)
+            write_for_cli(grid, frames, args.animate)
 
 
 def run_plan(args: argparse.Namespace) -> int:

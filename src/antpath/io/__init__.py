@@ -156,7 +156,8 @@ def load_map(
     if resolution is not None:
         grid = _with_resolution(grid, resolution, str(path))
     if grid.name != name:
-        grid = GridMap(grid.blocked, grid.resolution, grid.origin, name, resolution_declared=grid.resolution_declared)
+        grid = GridMap(grid.blocked, grid.resolution, grid.origin, name, resolution_declared=grid.resolution_declared,
+                       unknown=grid.unknown)
     return grid
 
 
@@ -227,7 +228,7 @@ def _with_resolution(grid: GridMap, resolution: float, source: str) -> GridMap:
             f"{source} declares resolution {grid.resolution:g} m per cell; --resolution {resolution:g} contradicts it: "
             "drop --resolution"
         )
-    return GridMap(grid.blocked, value, grid.origin, grid.name)
+    return GridMap(grid.blocked, value, grid.origin, grid.name, unknown=grid.unknown)
 
 
 def _as_positive(value: object) -> float:
