@@ -47,7 +47,8 @@ def parse_value(text: str):
 
 
 def gap(cost: float, reference: float) -> float:
-    return 100.0 * (cost - reference) / reference
+    g = 100.0 * (cost - reference) / reference
+    return 0.0 if abs(g) < 0.005 else g  # no "-0.00" for a tie within rounding
 
 
 def colony_runs(inst, seeds: int, params: dict) -> tuple[list[float], list[float]]:
