@@ -37,7 +37,7 @@ from ..errors import InvalidParameter
 from ..grid import GridMap
 from ..outputs import figure_metadata
 from ..result import PlanResult
-from .paths import plot_path
+from .paths import legend_handles, map_layers, plot_path
 
 _PANEL_INCHES = 3.2
 #: small PNGs: these figures are committed to the repository
@@ -159,7 +159,9 @@ def path_figure(
     """One map panel per result with its best path; titles default to length and turns."""
     fig, axes = _grid_of_panels(len(results))
     for i, (ax, result) in enumerate(zip(axes, results)):
-        plot_path(grid, result, ax, title=titles[i] if titles else None)
+        plot_path(grid, result, ax, title=titles[i] if titles else None, legend=False)
+    handles = legend_handles(map_layers(grid), with_path=any(r.path for r in results))
+    fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), fontsize=7, frameon=False)
     if suptitle:
         fig.suptitle(suptitle, fontsize=9)
     if path is not None:
