@@ -33,14 +33,17 @@ def test_lanes_on_the_walls_and_evenly_spread():
     assert max(np.diff(cols)) <= 6
 
 
-def test_shared_side_is_inset_by_the_radius():
+def test_shared_side_needs_a_lane_within_the_radius():
     reach = np.zeros((12, 40), bool)
     reach[1:11, 1:39] = True
     room = reach.copy()
     room[:, 20:] = False  # the room stops at column 19 but reachable cells go on
     cell = boustrophedon(room).cells[0]
     cols = place_lanes(cell, reach, 3.0, 6).columns
-    assert cols[0] == 1 and cols[-1] == 19 - 3
+    assert cols[0] == 1  # the wall side
+    # the shared side needs a lane within r only: every column within 3 of a lane
+    assert all(min(abs(c - x) for x in cols) <= 3 for c in range(1, 20)) and cols[-1] >= 19 - 3
+    assert max(np.diff(cols)) <= 6
 
 
 def room_cells(seed: int):

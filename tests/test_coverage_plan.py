@@ -145,3 +145,24 @@ def test_aws_small_house(benchmarks_dir, check_cover):
     assert r.coverage >= 0.99
     print(f"aws_small_house r=0.15: coverage {r.coverage:.4f} overlap {r.overlap:.3f} length {r.length_m:.1f} m "
           f"seconds {r.seconds:.2f} stages {r.stage_seconds}")
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_generated_floor_plans(seed, check_cover):
+    generate = pytest.importorskip("antpath.coverage.generate", reason="the floor-plan generator is not here yet")
+    plan = generate.generate_floorplan(seed, width_m=7.0, height_m=5.0, rooms=(2, 3), keepout=True)
+    for radius in (0.15, 0.3):
+        r = check_cover(cover(plan.grid, robot_radius_m=radius, keepout=plan.keepout, order="nn2opt", yardstick=False))
+        assert r.coverage >= 0.99, (seed, radius, r.coverage)
+        assert not r.covered[plan.keepout].any()
+
+
+def test_a_cell_that_widens_past_an_obstacle(check_cover):
+    # a thin obstacle: the cell above it goes on past its end and widens; the lanes are
+    # spread over the cell's columns, so a strip of its widened part can lie farther than r
+    # from every lane (a known gap of the mutual-best cells, docs/coverage.md): >= 99 %
+    blocked = np.zeros((60, 80), bool)
+    blocked[28:32, 10:40] = True
+    r = check_cover(cover(GridMap(blocked, resolution=0.05), (5, 5), robot_radius_m=0.15, sweep_angle=90,
+                          rooms="none", max_room_m2=None, order="nn2opt", yardstick=False))
+    assert r.coverage >= 0.99
