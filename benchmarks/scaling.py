@@ -67,7 +67,7 @@ def main() -> None:
     args = parser.parse_args()
     sizes = [int(s) for s in args.sizes.split(",")]
 
-    print("backtrack=True so ants reach the goal on random maps (see README, 'hard maps')\n")
+    print("backtrack=True so ants reach the goal on random maps (see README, 'Benchmarks on real maps')\n")
     header = f"{'map':>16} {'cells':>9} {'run s':>8} {'ns/step':>8} {'peak MiB':>9} {'B/cell':>7} {'RSS MiB':>8} {'gap':>7}"
     print(header)
     print("-" * len(header))
