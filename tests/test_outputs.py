@@ -99,6 +99,12 @@ CAMPAIGN_CASES: dict[str, CommandCase] = {
     "bench-budget-negative": CommandCase(["bench", "{tmp}/x.scen", "--budget-seconds", "-1"],
                                          ["--budget-seconds must be a positive number", "-1"]),
     "bench-jobs-negative": CommandCase(["bench", "{tmp}/x.scen", "--jobs", "-1"], ["--jobs must be >= 0"]),
+    "bench-max-cells-negative": CommandCase(["bench", "{tmp}/x.scen", "--max-cells", "-5"],
+                                            ["--max-cells must be >= 1", "-5"]),
+    "campaign-seeds-too-many": CommandCase(["reproduce", "--quick", "--seeds", "100000000000", "--out", "{tmp}/o"],
+                                           ["--seeds must be a whole number from 1 to 100,000"]),
+    "sweep-seeds-too-many": CommandCase(["sweep", "--maps", "demo20", "--param", "beta=1", "--seeds", "1000000000",
+                                         "--out", "{tmp}/o"], ["--seeds must be a whole number from 1 to 100,000"]),
 }
 
 
@@ -350,3 +356,10 @@ def test_config_reads_top_level_keys_beside_a_colony_table(capsys, tmp_path):
     assert code == 0, err
     parameters = json.loads(out)["parameters"]
     assert parameters["ants"] == 7 and parameters["iterations"] == 4  # the top-level key is not dropped
+
+
+def test_a_robot_radius_under_one_cell_says_it_grows_nothing(capsys):
+    code, out, err = run(capsys, "plan", "demo20", "--robot-radius", "0.4")
+    assert code == 0 and out
+    assert err.splitlines() == ["antpath: warning: a robot radius of 0.4 cells (under one cell) grows no obstacle: "
+                                "cells are blocked whole; give at least 1 cell (or a finer --resolution)"]

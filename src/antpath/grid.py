@@ -24,13 +24,14 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 from scipy import ndimage
 
-from .errors import GoalOccupied, InvalidMap, InvalidParameter, OutsideMap, StartOccupied
+from .errors import AntpathWarning, GoalOccupied, InvalidMap, InvalidParameter, OutsideMap, StartOccupied
 
 SQRT2 = math.sqrt(2.0)
 
@@ -215,6 +216,11 @@ class GridMap:
             raise InvalidParameter(f"robot radius must be a non-negative number, got {radius}")
         key = ("inflate", radius)
         if key not in self._cache:
+            if 0 < radius < 1 and self.blocked.any():
+                # cell centres are 1 apart: a radius under one cell reaches no neighbour
+                warnings.warn(f"a robot radius of {radius:g} cells (under one cell) grows no obstacle: cells are "
+                              "blocked whole; give at least 1 cell (or a finer --resolution)", AntpathWarning,
+                              stacklevel=2)
             grown = self.blocked
             if radius > 0 and self.blocked.any():
                 # distance from each free cell's centre to the nearest blocked cell's centre

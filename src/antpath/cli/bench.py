@@ -26,7 +26,7 @@ from ..experiments.bench import bench_row, bench_specs, collect, disagreements, 
 from ..experiments.bench.report import summary_table
 from ..experiments.bench.runs import REMEDIES
 from ..experiments.bench.scenarios import parse_buckets
-from ..experiments.campaign import hold_folder, read_rows, run_campaign
+from ..experiments.campaign import check_seeds, hold_folder, read_rows, run_campaign
 from ..outputs import check_output, check_output_folder
 from .colony_options import add_colony_arguments, colony_parameters
 
@@ -118,8 +118,9 @@ def command_line(args: argparse.Namespace, colony_params: dict[str, Any]) -> str
 
 
 def run_bench(args: argparse.Namespace) -> int:
-    if args.seeds < 1:
-        raise InvalidParameter(f"--seeds must be >= 1, got {args.seeds}")
+    check_seeds(args.seeds)
+    if args.max_cells is not None and args.max_cells < 1:
+        raise InvalidParameter(f"--max-cells must be >= 1, got {args.max_cells}")
     budget = args.budget_seconds
     if budget is not None and not (math.isfinite(budget) and budget > 0):
         raise InvalidParameter(f"--budget-seconds must be a positive number of seconds, got {budget:g}")

@@ -126,10 +126,13 @@ def run_sweep(args: argparse.Namespace) -> int:
     InvalidParameter, OutputExists, CampaignError
         Bad options or outputs (``main`` prints them as one line, exit 2).
     """
+    from ..experiments.campaign import check_seeds
     from ..experiments.sweep import METRICS, parse_axis, sweep, sweep_table
 
     if args.jobs < 0:
         raise InvalidParameter(f"--jobs must be >= 0 (0 = one per core), got {args.jobs}")
+    if args.seeds >= 1:  # below 1: sweep() says so, as it always has
+        check_seeds(args.seeds)
     axes = [parse_axis(text) for text in args.param]
     if not axes:
         raise InvalidParameter("give at least one --param NAME=V1,V2,... (e.g. --param beta=1,3,5,7)")

@@ -134,11 +134,14 @@ def run_tune(args: argparse.Namespace) -> int:
     InvalidParameter, OutputExists, CampaignError
         Bad options or outputs (``main`` prints them as one line, exit 2).
     """
-    from ..experiments.campaign import clamp_jobs
+    from ..experiments.campaign import check_seeds, clamp_jobs
     from ..experiments.tune import headline, tune
 
     # bounded by the cores and the trials, as every campaign command (< 1: tune() says why)
     jobs = clamp_jobs(args.jobs, max(args.trials, 1)) if args.jobs >= 1 else args.jobs
+    for option in ("train_seeds", "test_seeds"):
+        if getattr(args, option) >= 1:  # below 1: tune() says so
+            check_seeds(getattr(args, option), "--" + option.replace("_", "-"))
     done = tune(args.train, args.test, preset=args.preset, trials=args.trials, train_seeds=args.train_seeds,
                 test_seeds=args.test_seeds, budget=args.budget, seed=args.seed, out=args.out, jobs=jobs,
                 scheduler=args.scheduler, resume=args.resume, overwrite=args.overwrite,

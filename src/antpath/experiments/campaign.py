@@ -631,6 +631,29 @@ def hold_folder(folder: str | os.PathLike, option: str = "--out") -> Iterator[Pa
         os.close(fd)
 
 
+#: the most seeds a campaign command takes: beyond it the list of runs alone would not fit
+#: in memory (10^11 seeds: a MemoryError while the specs were built) or take years
+MAX_SEEDS = 100_000
+
+
+def check_seeds(seeds: int, option: str = "--seeds") -> int:
+    """``seeds`` checked for a campaign command: a whole number from 1 to :data:`MAX_SEEDS`.
+
+    >>> check_seeds(30)
+    30
+
+    Raises
+    ------
+    InvalidParameter
+        Outside that range (before any spec is built).
+    """
+    from ..errors import InvalidParameter
+
+    if isinstance(seeds, bool) or not isinstance(seeds, int) or not 1 <= seeds <= MAX_SEEDS:
+        raise InvalidParameter(f"{option} must be a whole number from 1 to {MAX_SEEDS:,}, got {seeds!r}")
+    return seeds
+
+
 def available_cores() -> int:
     """CPU cores this process may use: ``os.process_cpu_count()``, else its affinity, else ``os.cpu_count()``.
 

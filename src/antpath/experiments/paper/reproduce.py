@@ -28,7 +28,7 @@ from ...errors import CampaignError, InvalidParameter
 from ...io import map_inputs
 from ...outputs import check_output
 from ...result import PlanResult
-from ..campaign import CampaignSummary, RunSpec, announce, hold_folder, load_cached, plan_spec, read_rows, run_campaign
+from ..campaign import CampaignSummary, RunSpec, announce, check_seeds, hold_folder, load_cached, plan_spec, read_rows, run_campaign
 from ..rows import file_label
 from . import report
 
@@ -82,8 +82,7 @@ def _check(maps: Sequence[str], algorithms: Sequence[str], seeds: int) -> None:
             f"--algorithms: {', '.join(unknown)} is not a colony preset; choose from {', '.join(PRESETS)}")
     if not algorithms or not maps:
         raise InvalidParameter("give at least one map and one algorithm")
-    if seeds < 1:
-        raise InvalidParameter(f"--seeds must be >= 1, got {seeds}")
+    check_seeds(seeds)
     for m in maps:
         load_cached(m)  # a missing or unreadable map fails here, before any run
 
