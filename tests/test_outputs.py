@@ -105,6 +105,12 @@ CAMPAIGN_CASES: dict[str, CommandCase] = {
                                            ["--seeds must be a whole number from 1 to 100,000"]),
     "sweep-seeds-too-many": CommandCase(["sweep", "--maps", "demo20", "--param", "beta=1", "--seeds", "1000000000",
                                          "--out", "{tmp}/o"], ["--seeds must be a whole number from 1 to 100,000"]),
+    "cover-start-unicode-digits": CommandCase(["cover", "demo20", "--start", "\u0663,\u0664"],
+                                              ["--start must be ROW,COL (two integers)"]),
+    "cover-start-m-underscore": CommandCase(["cover", "demo20", "--start-m", "1_0,2"],
+                                            ["--start-m must be X,Y (two numbers, metres)"]),
+    "generate-rooms-unicode-digits": CommandCase(["generate", "floorplan", "--seed", "1", "--rooms", "\u0663",
+                                                  "--out", "{tmp}/fp.yaml"], ["--rooms must be MIN,MAX"]),
 }
 
 

@@ -28,7 +28,6 @@ import argparse
 import errno
 import json
 import os
-import re
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -54,6 +53,7 @@ from ..result import PlanResult
 from . import cover, generate
 from .bench import add_bench_parser
 from .colony_options import add_colony_arguments, colony_parameters
+from .numbers import ascii_int
 from .reproduce import add_reproduce_parser
 from .sweep import add_parser as add_sweep_parser
 from .tune import add_parser as add_tune_parser
@@ -86,18 +86,18 @@ class _Parser(argparse.ArgumentParser):
 
 
 # -- argument values -----------------------------------------------------------------
-_INTEGER = re.compile(r"[-+]?[0-9]+")
-
-
 def parse_cell(text: str | None, option: str) -> tuple[int, int] | None:
     """``"R,C"`` -> ``(R, C)``; None stays None (the map's corner is used)."""
     if text is None:
         return None
     parts = text.replace(" ", "").split(",")
-    # ASCII digits only: int() would also take '٣' (an Arabic-Indic 3) and '3_0' (30)
-    if len(parts) != 2 or not all(_INTEGER.fullmatch(part) for part in parts):
-        raise InvalidParameter(f"{option} must be ROW,COL (two integers), got {text!r}")
-    return int(parts[0]), int(parts[1])
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        # ASCII digits only: int() would also take '٣' (an Arabic-Indic 3) and '3_0' (30)
+        return ascii_int(parts[0]), ascii_int(parts[1])
+    except ValueError:
+        raise InvalidParameter(f"{option} must be ROW,COL (two integers), got {text!r}") from None
 
 
 # -- the plan subcommand -------------------------------------------------------------

@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InvalidParameter, OutputExists, OutsideMap
+from .numbers import ascii_float, ascii_int
 
 DESCRIPTION = """\
 Plan a cleaning path that leaves the dock, passes the robot's footprint over every
@@ -83,7 +84,8 @@ def parse_pair(text: str | None, option: str, kind=int) -> tuple | None:
     try:
         if len(parts) != 2:
             raise ValueError
-        pair = kind(parts[0]), kind(parts[1])
+        read = ascii_int if kind is int else ascii_float  # int("٣") is 3 and float("1_0") is 10
+        pair = read(parts[0]), read(parts[1])
         if kind is float and not all(math.isfinite(v) for v in pair):
             raise ValueError
     except ValueError:

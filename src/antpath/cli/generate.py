@@ -29,6 +29,7 @@ import numpy as np
 
 from ..coverage.generate import generate_floorplan, save_floorplan
 from ..errors import InvalidParameter
+from .numbers import ascii_int
 
 DESCRIPTION = """\
 Generate a furnished floor plan for coverage planning, as a ROS map_server map.
@@ -67,7 +68,7 @@ def parse_rooms(text: str) -> tuple[int, int]:
     try:
         if len(parts) not in (1, 2):
             raise ValueError
-        numbers = [int(p) for p in parts]
+        numbers = [ascii_int(p) for p in parts]  # int("٣") would be 3, int("1_0") 10
     except ValueError:
         raise InvalidParameter(f"--rooms must be MIN,MAX (two whole numbers) or N, got {text!r}") from None
     return numbers[0], numbers[-1]
