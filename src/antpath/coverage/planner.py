@@ -35,7 +35,7 @@ from . import order as _order_pkg  # noqa: F401  (the package must import before
 from .assemble import PathBuilder, RoomSweep, bad_steps
 from .decomposition import boustrophedon
 from .edges import perimeter
-from .evaluate import evaluate, path_length_cells, rotations
+from .evaluate import evaluate, footprint_passes, path_length_cells, rotations
 from .lanes import VARIANTS, lane_spacing, place_lanes, sweep_path
 from .order.instance import GTSPInstance, OrderResult
 from .result import CoverResult
@@ -130,7 +130,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     with clock("rooms"):
         labels = segment_rooms(space, rooms, max_room_m2=max_room_m2)
     spacing = lane_spacing(space.radius, space.tool_width, lane_overlap)
-    sweeps, cell_labels = _sweeps(space, labels, angles, spacing, speed_mps, turn_speed_radps, clock)
+    sweeps, cell_labels = _sweeps(space, labels, angles, spacing, speed_mps, turn_speed_radps, clock, edges)
     with clock("cost_matrix"):
         full = MaskGraph(space.reachable)
     plan = _Plan(space, full, sweeps, order, seed, yardstick, edges, order_parameters, clock)
@@ -212,8 +212,13 @@ def _check(order, sweep_angle, speed, turn_speed) -> tuple[int, ...]:
     raise InvalidParameter(f"sweep_angle must be 'auto', 0 or 90 (degrees), got {sweep_angle!r}")
 
 
-def _sweeps(space, labels, angles, spacing, speed, turn_speed, clock) -> tuple[list[RoomSweep], np.ndarray]:
-    """Decompose and lay lanes in every room, choosing the angle per room."""
+def _sweeps(space, labels, angles, spacing, speed, turn_speed, clock,
+            edges: bool = False) -> tuple[list[RoomSweep], np.ndarray]:
+    """Decompose and lay lanes in every room, choosing the angle per room.
+
+    With ``edges`` the cells the perimeter pass will clean are left out of what hooks and
+    joins must reach, so the lanes do not trace those walls a second time.
+    """
     out: list[RoomSweep] = []
     cell_labels = np.zeros(space.shape, np.int64)
     res = space.grid.resolution
@@ -226,6 +231,8 @@ def _sweeps(space, labels, angles, spacing, speed, turn_speed, clock) -> tuple[l
         mask = labels[box] == room
         reach = space.reachable[box]
         sweepable = space.sweepable[box]
+        if edges:
+            sweepable = sweepable & ~(footprint_passes(perimeter(mask), mask.shape, space.radius) > 0)
         best = None
         for angle in angles:
             transposed = angle == 0
