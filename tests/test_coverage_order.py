@@ -13,7 +13,7 @@ from antpath.coverage.order.instance import GTSPInstance
 from antpath.coverage.order.nn2opt import local_search, nearest_neighbour
 from antpath.coverage.order.reference import brute_force
 from antpath.coverage.order.solve import solve_order, yardstick
-from antpath.errors import InstanceTooLarge, InvalidParameter
+from antpath.errors import InstanceTooLarge, InvalidParameter, NoPath
 
 TINY = st.tuples(st.integers(0, 10**6), st.integers(1, 6), st.integers(1, 4))
 
@@ -157,3 +157,22 @@ def test_generated_instances_are_coverage_shaped():
     assert (inst.cost != inst.cost.T).any()
     with pytest.raises(InvalidParameter, match="variants must be 4 or 8"):
         coverage_instance(seed=0, n_clusters=3, variants=5)
+
+
+@pytest.mark.parametrize("method", ["aco", "nn2opt", "yardstick", "exact"])
+def test_degenerate_instances(method):
+    alone = GTSPInstance(cost=np.zeros((1, 1)), cluster=np.array([0]))
+    assert (solve_order(alone, method, seed=0).tour, solve_order(alone, method, seed=0).cost) == ([0], 0.0)
+    free = GTSPInstance(cost=np.zeros((4, 4)), cluster=np.array([0, 1, 1, 2]))  # every transit free
+    r = solve_order(free, method, seed=0)
+    assert_valid(free, r)
+    assert r.cost == 0.0
+
+
+def test_impossible_transits():
+    c = np.array([[0, 1, np.inf], [np.inf, 0, 1], [np.inf, np.inf, 0.0]])  # no way home from node 2
+    inst = GTSPInstance(cost=c, cluster=np.arange(3))
+    assert solve_order(inst, "nn2opt").cost == np.inf
+    assert solve_order(inst, "aco", seed=0, iterations=3).cost == np.inf
+    with pytest.raises(NoPath, match="no ordering has a finite transit cost"):
+        solve_order(inst, "exact")

@@ -85,7 +85,11 @@ def test_history_compile_time_and_parameters_are_recorded():
     assert r.parameters["iterations"] == 25 and r.parameters["n_tb"] == 18
 
 
-def expected_rho(history, rho0, n_ta, n_tb, n_max, ta, tb):
+STAGE2 = {"printed": lambda r, n, tb: r**n, "n_over_ntb": lambda r, n, tb: r ** (n / tb),
+          "ntb_over_n": lambda r, n, tb: r ** (tb / n)}
+
+
+def expected_rho(history, rho0, n_ta, n_tb, n_max, ta, tb, stage2="printed"):
     """Formula 6 with its triggers, replayed from the recorded bests (NOTES 3.2)."""
     out, current, stagnant, best = [], rho0, 0, math.inf
     for n, h in enumerate(history, start=1):
@@ -94,7 +98,7 @@ def expected_rho(history, rho0, n_ta, n_tb, n_max, ta, tb):
         if n <= n_ta:
             current = rho0
         elif n <= n_tb:
-            current = rho0**n if stagnant >= ta else current
+            current = STAGE2[stage2](rho0, n, n_tb) if stagnant >= ta else current
         elif stagnant >= tb or h["best"] > best:
             current = rho0 ** ((n_max - n + 1) / n_max)
         out.append(current)
@@ -109,6 +113,13 @@ def test_adaptive_rho_follows_formula_6():
     assert rho[:10] == [0.3] * 10 and min(rho[10:30]) < 1e-5 and max(rho[30:]) > 0.9  # all three stages
     fixed = solve_order(inst, "aco", seed=3, iterations=40, rho=0.3)  # the default: fixed rho
     assert {h["rho"] for h in fixed.history} == {0.3}
+
+
+@pytest.mark.parametrize("stage2", ["n_over_ntb", "ntb_over_n"])
+def test_adaptive_rho_other_stage2_readings(stage2):
+    r = solve_order(random_instance(2, 5, 2), "aco", seed=3, iterations=40, rho=0.3, n_ta=10, n_tb=30,
+                    adaptive_rho=True, stage2=stage2)
+    assert [h["rho"] for h in r.history] == pytest.approx(expected_rho(r.history, 0.3, 10, 30, 40, 3, 3, stage2))
 
 
 def test_adaptive_rho_sets_the_evaporation_of_untouched_edges():
@@ -210,6 +221,8 @@ def test_switching_local_search_changes_only_the_polished_ant():
         ({"adaptive_rho": 1}, "adaptive_rho must be True or False"),
         ({"n_ta": 50, "n_tb": 10}, "n_ta must be <= n_tb"),
         ({"colour": "red"}, "aco takes no parameter 'colour'"),
+        ({"stage2": "sqrt"}, "stage2 must be one of printed, n_over_ntb, ntb_over_n, got 'sqrt'"),
+        ({"ls_ants": 0}, r"ls_ants must be a whole number in \[1, 10000\]"),
     ],
 )
 def test_bad_colony_parameters_are_rejected(params, match):

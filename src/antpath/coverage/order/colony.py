@@ -49,6 +49,7 @@ import numpy as np
 from ...aco.colony import seed_state
 from ...aco.rules import AdaptiveEvaporation, FixedEvaporation, HighQualityDeposit
 from ...errors import InvalidParameter
+from ...memory import gib, require
 from . import kernel
 from .instance import GTSPInstance, OrderResult
 from .nn2opt import LocalSearch, nearest_neighbour
@@ -78,6 +79,7 @@ class ColonyParams:
     weakening: bool = True
     local_search: bool = True
     ls_ants: int = 1  # how many of the iteration's best ants the local search polishes
+    stage2: str = "printed"  # formula 6's stage-2 reading: printed rho0**n, n_over_ntb, ntb_over_n
 
     def resolved(self) -> ColonyParams:
         """The same with the 0 = automatic fields filled in."""
@@ -95,7 +97,11 @@ RANGES = {
     "n_ta": ("int", 0, 1000000), "n_tb": ("int", 0, 1000000), "stagnation_a": ("int", 1, 1000000),
     "stagnation_b": ("int", 1, 1000000), "weaken_after": ("int", 0, 1000000), "ls_ants": ("int", 1, 10000),
 }
+#: metres: the shortest tour length the deposits divide by
+LENGTH_FLOOR = 1e-9
 SWITCHES = ("adaptive_rho", "high_quality", "weakening", "local_search")
+#: the readings of formula 6's stage 2 (docs/paper.md; antpath.aco.rules.AdaptiveEvaporation)
+STAGE2_READINGS = ("printed", "n_over_ntb", "ntb_over_n")
 
 
 def make_params(**params) -> ColonyParams:
@@ -124,15 +130,39 @@ def make_params(**params) -> ColonyParams:
             if not isinstance(value, (bool, np.bool_)):
                 raise InvalidParameter(f"{name} must be True or False, got {value!r}")
             out[name] = bool(value)
+        elif name == "stage2":
+            if value not in STAGE2_READINGS:
+                raise InvalidParameter(f"stage2 must be one of {', '.join(STAGE2_READINGS)}, got {value!r}")
+            out[name] = value
         elif name in RANGES:
             out[name] = check_range(name, value, *RANGES[name])
         else:
             raise InvalidParameter(f"aco takes no parameter {name!r} (its parameters: "
-                                   f"{', '.join(sorted([*RANGES, *SWITCHES]))})")
+                                   f"{', '.join(sorted([*RANGES, *SWITCHES, 'stage2']))})")
     p = ColonyParams(**out).resolved()
     if p.n_ta > p.n_tb:
         raise InvalidParameter(f"n_ta must be <= n_tb, got n_ta={p.n_ta}, n_tb={p.n_tb}")
     return p
+
+
+def check_memory(instance: GTSPInstance, p: ColonyParams) -> None:
+    """Refuse up front a run whose three dense n x n matrices (tau, eta**beta, choice) do not fit.
+
+    Raises
+    ------
+    MapTooLarge
+        When they would exceed the memory budget of :mod:`antpath.memory`.
+
+    Examples
+    --------
+    >>> from antpath.coverage.order.generate import random_instance
+    >>> check_memory(random_instance(seed=0, n_clusters=4), make_params())  # fits: nothing happens
+    """
+    n = instance.n_nodes
+    need = 3 * n * n * 8 + p.ants * instance.n_clusters * 8
+    require(need, lambda need, budget: (
+        f"the ordering colony needs about {gib(need)} for {n} nodes (three {n} x {n} float64 matrices) "
+        f"but may use {gib(budget)}; use fewer sweep variants per cell"))
 
 
 def tau_bounds(q: float, best_length: float, p_best: float, k: int, n_nodes: int) -> tuple[float, float]:
@@ -182,7 +212,8 @@ class ColonyRun:
         self.rng = seed_state(seed)
         self.search = LocalSearch(instance) if p.local_search else None
         if p.adaptive_rho:
-            self.schedule = AdaptiveEvaporation(p.rho, p.n_ta, p.n_tb, p.iterations, p.stagnation_a, p.stagnation_b)
+            self.schedule = AdaptiveEvaporation(p.rho, p.n_ta, p.n_tb, p.iterations, p.stagnation_a, p.stagnation_b,
+                                                p.stage2)
         else:
             self.schedule = FixedEvaporation(p.rho)
         # tau_floor only matters to the grid colony's own update; here MMAS's bounds clamp
@@ -207,23 +238,26 @@ class ColonyRun:
         """Record the best, choose rho, evaporate, deposit and clamp; return rho."""
         p = self.p
         iteration_best = float(self.lengths[best])
-        if iteration_best < self.best_length:
+        if self.best_tour is None or iteration_best < self.best_length:  # the first, even at inf
             self.best_length, self.best_tour, self.stagnant = iteration_best, self.tours[best].copy(), 0
         else:
             self.stagnant += 1
         worse = iteration_best > self.best_length
         rho = self.schedule.rho(n, self.stagnant, worse)
         self.tau *= 1.0 - rho
+        # Q / L with L floored: a tour of zero transits (cells end where the next begins) is fine
+        lengths = np.maximum(self.lengths, LENGTH_FLOOR)
+        best_length = max(self.best_length, LENGTH_FLOOR)
         if p.high_quality:
             weaken = p.weakening and (n > p.weaken_after or worse)
-            dtau = self.ranked.amounts(self.lengths.copy(), weaken)
+            dtau = self.ranked.amounts(lengths, weaken)
             for a in range(p.ants):
                 kernel.deposit_tour(self.tau, self.tours[a], self.k, rho * dtau[a])
             if weaken:
-                kernel.deposit_tour(self.tau, self.best_tour, self.k, rho * p.q / self.best_length)
+                kernel.deposit_tour(self.tau, self.best_tour, self.k, rho * p.q / best_length)
         else:
-            kernel.deposit_tour(self.tau, self.tours[best], self.k, rho * p.q / iteration_best)
-        low, high = tau_bounds(p.q, self.best_length, p.p_best, self.k, self.instance.n_nodes)
+            kernel.deposit_tour(self.tau, self.tours[best], self.k, rho * p.q / lengths[best])
+        low, high = tau_bounds(p.q, best_length, p.p_best, self.k, self.instance.n_nodes)
         kernel.settle(self.tau, low, high)
         return rho
 
@@ -235,6 +269,8 @@ def solve_aco(instance: GTSPInstance, seed: int | None = None, **params) -> Orde
     ------
     InvalidParameter
         For a bad seed or parameter (see :func:`make_params`).
+    MapTooLarge
+        When the dense matrices would not fit in memory (see :func:`check_memory`).
 
     Examples
     --------
@@ -249,6 +285,9 @@ def solve_aco(instance: GTSPInstance, seed: int | None = None, **params) -> Orde
     seed = check_seed(seed)
     if seed is None:
         seed = int(np.random.SeedSequence().entropy % (2**63))
+    check_memory(instance, p)
+    if instance.n_clusters == 1:  # the dock alone: no ant has a choice to make
+        return OrderResult("aco", [0], instance.tour_cost([0]), 0.0, seed=seed, parameters=asdict(p))
     compile_seconds = ensure_compiled()
     t0 = time.perf_counter()
     run = ColonyRun(instance, p, seed)

@@ -216,6 +216,8 @@ def or_opt_pass(cost, tour, k, tmp):
 @njit(cache=True)
 def reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred):
     """Best node of every cluster for the tour's cluster order (layered shortest path); return the saving."""
+    if k <= 1:  # the dock alone: nothing to choose
+        return 0.0
     old = tour_length(cost, tour, k)
     for p in range(1, k):
         c = cluster[tour[p]]
