@@ -258,6 +258,15 @@ def test_plot_is_refused_over_the_ros_image_and_the_config(capsys, tmp_path):
         check_output(tmp_path / "r.pgm", "--plot", inputs=antpath.io.map_inputs(tmp_path / "r.yaml"), force=True)
 
 
+@pytest.mark.parametrize("suffix", [".png", ".pdf", ".svg", ".gif", ".jpg", ".tif"])
+def test_every_markable_figure_format_is_written_and_rewritten(capsys, tmp_path, suffix):
+    figure = tmp_path / f"p{suffix}"
+    for _ in range(2):  # a GIF figure was a ValueError traceback (metadata), a rerun was refused
+        code, _, err = run(capsys, "plan", "demo20", "--plot", figure)
+        assert code == 0 and err == "", err
+    assert written_by_antpath(figure)
+
+
 def test_figures_carry_the_mark_so_a_rerun_replaces_them(capsys, tmp_path):
     figure, gif = tmp_path / "p.png", tmp_path / "a.gif"
     for _ in range(2):

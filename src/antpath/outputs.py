@@ -181,18 +181,24 @@ def check_output_folder(path: PathLike, option: str = "--out") -> Path:
     return folder
 
 
-def figure_metadata(path: PathLike, kind: str = "figure") -> dict[str, str]:
-    """The ``metadata=`` for matplotlib's ``savefig`` that marks the file as antpath's.
+def figure_save_options(path: PathLike, kind: str = "figure") -> dict:
+    """Keyword arguments for matplotlib's ``savefig`` that mark the file as antpath's.
 
-    PNG takes it as a text chunk (``Software``), PDF, SVG and PostScript as ``Creator``;
-    other formats (JPEG, TIFF, ...) carry no metadata, so ``{}``.
+    PNG takes the mark as a text chunk (``Software``), PDF, SVG and PostScript as
+    ``Creator``, GIF and JPEG as a comment, TIFF as its description; other formats (WebP,
+    raw, ...) have no room for it, so ``{}`` (a rerun over them needs ``--force``).
 
-    >>> figure_metadata("a.png"), figure_metadata("a.jpg")
-    ({'Software': 'antpath figure'}, {})
+    >>> figure_save_options("a.png"), figure_save_options("a.webp")
+    ({'metadata': {'Software': 'antpath figure'}}, {})
     """
     suffix = Path(path).suffix.lower()
+    text = f"{MARK} {kind}"
     if suffix == ".png":
-        return {"Software": f"{MARK} {kind}"}
+        return {"metadata": {"Software": text}}
     if suffix in (".pdf", ".svg", ".svgz", ".ps", ".eps"):
-        return {"Creator": f"{MARK} {kind}"}
+        return {"metadata": {"Creator": text}}
+    if suffix in (".gif", ".jpg", ".jpeg"):
+        return {"pil_kwargs": {"comment": text.encode()}}
+    if suffix in (".tif", ".tiff"):
+        return {"pil_kwargs": {"description": text}}
     return {}

@@ -47,7 +47,7 @@ from ..errors import (
 )
 from ..grid import Cell, GridMap
 from ..io import load_map, map_inputs
-from ..outputs import check_output
+from ..outputs import check_output, same_file
 from ..planner import EXACT_PLANNERS, algorithm_names, colony_presets, plan
 from ..result import PlanResult
 from . import cover, generate
@@ -335,6 +335,9 @@ def run_plan(args: argparse.Namespace) -> int:
     for option in ("plot", "animate"):
         if getattr(args, option) is not None:
             check_output(getattr(args, option), f"--{option}", inputs=inputs, force=args.force)
+    if args.plot is not None and args.animate is not None and same_file(args.plot, args.animate):
+        raise InvalidParameter(f"--plot and --animate both name {args.plot}; the GIF would replace the figure: "
+                               "give each its own file")
     results = _plan_all(args, original, start, goal, recorder)  # None: plan() takes the corner and says so
     default_start, default_goal = original.corners
     start = default_start if start is None else start

@@ -35,7 +35,7 @@ from matplotlib.figure import Figure
 
 from ..errors import InvalidParameter
 from ..grid import GridMap
-from ..outputs import figure_metadata
+from ..outputs import figure_save_options
 from ..result import PlanResult
 from .paths import legend_handles, map_layers, plot_path
 
@@ -99,7 +99,7 @@ def convergence_figure(
     ax.grid(alpha=0.3)
     ax.set_title(title or "median best-so-far length over seeds (band: interquartile range)", fontsize=9)
     if path is not None:
-        fig.savefig(path, dpi=_DPI, metadata=figure_metadata(path))
+        fig.savefig(path, dpi=_DPI, **figure_save_options(path))
     return fig
 
 
@@ -138,7 +138,7 @@ def pheromone_figure(
     if suptitle:
         fig.suptitle(suptitle, fontsize=9)
     if path is not None:
-        fig.savefig(path, dpi=_DPI, metadata=figure_metadata(path))
+        fig.savefig(path, dpi=_DPI, **figure_save_options(path))
     return fig
 
 
@@ -165,5 +165,5 @@ def path_figure(
     if suptitle:
         fig.suptitle(suptitle, fontsize=9)
     if path is not None:
-        fig.savefig(path, dpi=_DPI, metadata=figure_metadata(path))
+        fig.savefig(path, dpi=_DPI, **figure_save_options(path))
     return fig

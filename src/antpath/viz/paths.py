@@ -28,7 +28,7 @@ from matplotlib.figure import Figure
 
 from ..errors import InvalidParameter
 from ..grid import GridMap
-from ..outputs import figure_metadata
+from ..outputs import figure_save_options
 from ..result import PlanResult
 
 # free, grown by the robot radius, blocked, unknown (blocked because the map does not know)
@@ -274,7 +274,7 @@ def save_path_figure(
     fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), fontsize=8, frameon=False)
     if suptitle:
         fig.suptitle(suptitle, fontsize=10)
-    fig.savefig(path, dpi=100, metadata=figure_metadata(path))  # the mark antpath.outputs looks for
+    fig.savefig(path, dpi=100, **figure_save_options(path))  # the mark antpath.outputs looks for
 
 
 def supported_formats() -> list[str]:
