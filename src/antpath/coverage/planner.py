@@ -276,9 +276,9 @@ def room_tour(cost: np.ndarray) -> list[int]:
     Examples
     --------
     >>> import numpy as np
-    >>> pts = np.array([0, 3, 1, 2])
-    >>> room_tour(np.abs(pts[:, None] - pts[None, :]).astype(float))
-    [2, 3, 1]
+    >>> pts = np.array([0, 3, 1, 2])       # the dock at 0, rooms at 3, 1 and 2 on a line
+    >>> room_tour(np.abs(pts[:, None] - pts[None, :]).astype(float))   # out to 3 and back
+    [1, 3, 2]
     """
     k = cost.shape[0] - 1
     if k <= 1:
