@@ -166,3 +166,17 @@ def test_a_cell_that_widens_past_an_obstacle(check_cover):
     r = check_cover(cover(GridMap(blocked, resolution=0.05), (5, 5), robot_radius_m=0.15, sweep_angle=90,
                           rooms="none", max_room_m2=None, order="nn2opt", yardstick=False))
     assert r.coverage >= 0.99
+
+
+@pytest.mark.parametrize("blocked, radius", [
+    (np.zeros((3, 3), bool), 1),  # one admissible cell: the plan is the dock alone
+    (np.zeros((1, 1), bool), 0),
+    (np.zeros((1, 5), bool), 0),
+    (np.eye(4, dtype=bool), 0),
+    (np.zeros((2, 2), bool), 0),
+])
+@pytest.mark.parametrize("edges", [False, True])
+def test_degenerate_maps(blocked, radius, edges, check_cover):
+    for order in ("nn2opt", "aco", "best"):
+        r = check_cover(cover(GridMap(blocked), robot_radius=radius, order=order, edges=edges, seed=1))
+        assert r.coverage == 1.0

@@ -447,8 +447,9 @@ class _Plan:
 
     def _edge(self, sweep: RoomSweep, at):
         loop = perimeter(sweep.mask) + np.array(sweep.offset)
-        if len(loop) > 1:
-            loop = loop[:-1]
+        if len(loop) < 3:  # a room of one cell (or two): nothing to go round
+            return at
+        loop = loop[:-1]
         i = int(np.argmin(((loop - np.array(at)) ** 2).sum(1)))
         loop = np.concatenate([loop[i:], loop[:i], loop[i:i + 1]])
         self.builder.add("transit", self.full.path(at, tuple(loop[0].tolist())))
