@@ -92,6 +92,9 @@ CAMPAIGN_CASES: dict[str, CommandCase] = {
     "campaign-report-not-antpaths": CommandCase(["reproduce", "--quick", "--out", "{tmp}/o"],
                                                 ["report.md exists and antpath did not write it", "--force"],
                                                 {"o/report.md": "my notes"}),
+    "campaign-overwrite-not-a-campaign-csv": CommandCase(
+        ["reproduce", "--quick", "--maps", "demo20", "--out", "{tmp}/o", "--overwrite"],
+        ["o/runs.csv is not a campaign CSV antpath wrote", "move it"], {"o/runs.csv": "a,b\n1,2\n"}),
     "bench-budget-nan": CommandCase(["bench", "{tmp}/x.scen", "--budget-seconds", "nan"],
                                     ["--budget-seconds must be a positive number", "nan"]),
     "bench-budget-inf": CommandCase(["bench", "{tmp}/x.scen", "--budget-seconds", "inf"],

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, TextIO
 
-from ..errors import AntpathWarning, CampaignError, CampaignLocked
+from ..errors import AntpathWarning, CampaignError, CampaignLocked, OutputExists
 from ..grid import Cell, GridMap
 from ..outputs import check_output_folder
 from ..result import PlanResult
@@ -727,6 +727,16 @@ def unique(specs: Iterable[RunSpec]) -> list[RunSpec]:
     return out
 
 
+def _is_campaign_csv(path: Path) -> bool:
+    """True when the file's first line is a CSV header with a ``key`` column (or the file is empty)."""
+    try:
+        with open(path, "rb") as f:
+            first = f.readline(1 << 20)
+        return not first or "key" in next(csv.reader([first.decode("utf-8")]), [])
+    except (OSError, UnicodeDecodeError, csv.Error):
+        return False
+
+
 def _prepare(path: Path, resume: bool, overwrite: bool) -> tuple[list[str] | None, set[str], int]:
     """Make the CSV ready: (its header, the keys already done, bytes of a torn last line dropped)."""
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -742,6 +752,9 @@ def _prepare(path: Path, resume: bool, overwrite: bool) -> tuple[list[str] | Non
         header, done_keys = _existing(path)
         return header, done_keys, trimmed
     if overwrite:
+        if not _is_campaign_csv(path):  # --overwrite replaces a campaign's CSV, never someone's file
+            raise OutputExists(f"{path} is not a campaign CSV antpath wrote (its header has no 'key' column); "
+                               "--overwrite replaces only those: move it or choose another --out")
         path.unlink()
         return None, set(), 0
     raise CampaignError(f"{path} already exists; resume it (--resume) or replace it (--overwrite)")
