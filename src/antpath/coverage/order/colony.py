@@ -58,7 +58,20 @@ from .nn2opt import ensure_compiled as ensure_nn2opt_compiled
 
 @dataclass(frozen=True)
 class ColonyParams:
-    """Every parameter of the ordering colony, with its default (see the module docstring)."""
+    """Every parameter of the ordering colony, with its default (see the module docstring).
+
+    Build it with :func:`make_params`, which validates; the class itself does not.
+
+    Raises
+    ------
+    Nothing of its own (see :func:`make_params`).
+
+    Examples
+    --------
+    >>> p = ColonyParams(iterations=40).resolved()
+    >>> p.n_ta, p.n_tb, p.weaken_after, p.adaptive_rho, p.high_quality, p.local_search
+    (10, 30, 30, False, True, True)
+    """
 
     ants: int = 20
     iterations: int = 100
@@ -171,6 +184,10 @@ def tau_bounds(q: float, best_length: float, p_best: float, k: int, n_nodes: int
     tau_min = tau_max (1 - p**(1/k)) / ((avg - 1) p**(1/k)) with k decisions per tour and
     avg = n_nodes / 2 candidates per decision (Stuetzle and Hoos 2000, section 3.3).
 
+    Raises
+    ------
+    Nothing of its own.
+
     Examples
     --------
     >>> [round(x, 6) for x in tau_bounds(1.0, 10.0, 0.05, 5, 20)]
@@ -187,6 +204,10 @@ class ColonyRun:
 
     :func:`solve_aco` calls ``best = run.construct()`` then ``run.update(n, best)`` for
     n = 1..iterations; the tests drive the steps themselves to watch the pheromone ``tau``.
+
+    Raises
+    ------
+    Nothing of its own: the parameters come validated from :func:`make_params`.
 
     Examples
     --------
@@ -307,7 +328,18 @@ _compiled = False
 
 
 def ensure_compiled() -> float:
-    """Load (or compile) the colony's and the local search's kernels once; return the seconds."""
+    """Load (or compile) the colony's and the local search's kernels once; return the seconds.
+
+    Raises
+    ------
+    Nothing of its own (numba's errors if the kernels cannot compile).
+
+    Examples
+    --------
+    >>> from antpath.coverage.order.colony import ensure_compiled
+    >>> ensure_compiled() >= 0.0
+    True
+    """
     global _compiled
     if _compiled:
         return 0.0

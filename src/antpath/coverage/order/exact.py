@@ -37,7 +37,7 @@ MAX_TABLE_BYTES = 512 * 2**20
 
 
 @njit(cache=True)
-def held_karp_table(cost, offsets, nodes, cluster, dp):
+def _held_karp_table(cost, offsets, nodes, cluster, dp):
     """Fill ``dp[mask, node]`` (pre-set to inf) for every subset of the clusters 1..m."""
     m = offsets.shape[0] - 2
     for a in range(offsets[1], offsets[m + 1]):
@@ -64,7 +64,7 @@ def held_karp_table(cost, offsets, nodes, cluster, dp):
 
 
 @njit(cache=True)
-def held_karp_tour(cost, offsets, nodes, cluster, dp, tour):
+def _held_karp_tour(cost, offsets, nodes, cluster, dp, tour):
     """Read the optimal tour out of a filled table into ``tour``; return its cost (inf if none)."""
     m = offsets.shape[0] - 2
     full = (1 << m) - 1
@@ -156,9 +156,9 @@ def solve_exact(instance: GTSPInstance, max_clusters: int = MAX_CLUSTERS) -> Ord
         return OrderResult("exact", [0], 0.0, time.perf_counter() - t0, optimal=True)
     offsets, nodes = cluster_arrays(instance)
     dp = np.full((1 << m, instance.n_nodes), np.inf)
-    held_karp_table(instance.cost, offsets, nodes, instance.cluster, dp)
+    _held_karp_table(instance.cost, offsets, nodes, instance.cluster, dp)
     tour = np.zeros(m + 1, dtype=np.int64)
-    best = held_karp_tour(instance.cost, offsets, nodes, instance.cluster, dp, tour)
+    best = _held_karp_tour(instance.cost, offsets, nodes, instance.cluster, dp, tour)
     if not np.isfinite(best):
         raise NoPath("no ordering has a finite transit cost: some cluster cannot be reached or left")
     seconds = time.perf_counter() - t0
@@ -171,7 +171,18 @@ _compiled = False
 
 
 def ensure_compiled() -> float:
-    """Load (or compile) the kernels once per process; return the seconds it took."""
+    """Load (or compile) the kernels once per process; return the seconds it took.
+
+    Raises
+    ------
+    Nothing of its own (numba's errors if the kernels cannot compile).
+
+    Examples
+    --------
+    >>> from antpath.coverage.order.exact import ensure_compiled
+    >>> ensure_compiled() >= 0.0
+    True
+    """
     global _compiled
     if _compiled:
         return 0.0
@@ -179,7 +190,7 @@ def ensure_compiled() -> float:
     inst = GTSPInstance(cost=np.ones((3, 3)), cluster=np.array([0, 1, 2]))
     offsets, nodes = cluster_arrays(inst)
     dp = np.full((4, 3), np.inf)
-    held_karp_table(inst.cost, offsets, nodes, inst.cluster, dp)
-    held_karp_tour(inst.cost, offsets, nodes, inst.cluster, dp, np.zeros(3, dtype=np.int64))
+    _held_karp_table(inst.cost, offsets, nodes, inst.cluster, dp)
+    _held_karp_tour(inst.cost, offsets, nodes, inst.cluster, dp, np.zeros(3, dtype=np.int64))
     _compiled = True
     return time.perf_counter() - t0

@@ -51,6 +51,10 @@ OR_OPT_MAX = 3
 def cluster_arrays(instance: GTSPInstance) -> tuple[np.ndarray, np.ndarray]:
     """The clusters' nodes as flat arrays: nodes of cluster c are ``nodes[offsets[c]:offsets[c+1]]``.
 
+    Raises
+    ------
+    Nothing of its own (the instance validated itself).
+
     Examples
     --------
     >>> import numpy as np
@@ -73,6 +77,10 @@ def mirrors(instance: GTSPInstance) -> np.ndarray:
     transits inside one cluster are never part of a tour, so they are free to tell this).
     A node alone in its cluster is its own mirror. Ties: the lowest node.
 
+    Raises
+    ------
+    Nothing of its own (the instance validated itself).
+
     Examples
     --------
     >>> import numpy as np
@@ -93,7 +101,7 @@ def mirrors(instance: GTSPInstance) -> np.ndarray:
 
 
 @njit(cache=True)
-def tour_length(cost, tour, k):
+def _tour_length(cost, tour, k):
     """Cost of the closed tour ``tour[:k]`` (back to ``tour[0]``)."""
     total = 0.0
     for p in range(k - 1):
@@ -102,7 +110,7 @@ def tour_length(cost, tour, k):
 
 
 @njit(cache=True)
-def nearest_neighbour_kernel(cost, cluster, n_clusters, tour, seen):
+def _nearest_neighbour_kernel(cost, cluster, n_clusters, tour, seen):
     """Greedy tour from node 0 into ``tour`` (length n_clusters); ``seen`` is scratch."""
     n = cost.shape[0]
     seen[:] = False
@@ -146,7 +154,7 @@ def _reverse(tour, lo, hi, mirror, mirrored):
 
 
 @njit(cache=True)
-def two_opt_pass(cost, tour, k, mirror, pre):
+def _two_opt_pass(cost, tour, k, mirror, pre):
     """One sweep of asymmetric 2-opt, each improving move applied when found; return the saving.
 
     Reversing positions i..j (1 <= i < j < k) walks every transit inside the segment the
@@ -189,7 +197,7 @@ def _move_run(tour, k, s, length, x, tmp):
 
 
 @njit(cache=True)
-def or_opt_pass(cost, tour, k, tmp):
+def _or_opt_pass(cost, tour, k, tmp):
     """One sweep of or-opt: a run of 1..OR_OPT_MAX clusters moved elsewhere, orientation kept,
     each improving move applied when found (first improvement); return the total saving."""
     total = 0.0
@@ -214,11 +222,11 @@ def or_opt_pass(cost, tour, k, tmp):
 
 
 @njit(cache=True)
-def reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred):
+def _reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred):
     """Best node of every cluster for the tour's cluster order (layered shortest path); return the saving."""
     if k <= 1:  # the dock alone: nothing to choose
         return 0.0
-    old = tour_length(cost, tour, k)
+    old = _tour_length(cost, tour, k)
     for p in range(1, k):
         c = cluster[tour[p]]
         for a in range(offsets[c], offsets[c + 1]):
@@ -252,28 +260,32 @@ def reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred):
 
 
 @njit(cache=True)
-def local_search_kernel(cost, offsets, nodes, cluster, mirror, tour, k, pre, tmp, dist, pred):
+def _local_search_kernel(cost, offsets, nodes, cluster, mirror, tour, k, pre, tmp, dist, pred):
     """2-opt, or-opt and node re-selection on ``tour[:k]`` until none improves; return the cost."""
     if k <= 2:
-        reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred)
-        return tour_length(cost, tour, k)
+        _reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred)
+        return _tour_length(cost, tour, k)
     while True:
         gain = 0.0
-        g = two_opt_pass(cost, tour, k, mirror, pre)
+        g = _two_opt_pass(cost, tour, k, mirror, pre)
         while g > 0.0:
             gain += g
-            g = two_opt_pass(cost, tour, k, mirror, pre)
-        g = or_opt_pass(cost, tour, k, tmp)
+            g = _two_opt_pass(cost, tour, k, mirror, pre)
+        g = _or_opt_pass(cost, tour, k, tmp)
         while g > 0.0:
             gain += g
-            g = or_opt_pass(cost, tour, k, tmp)
-        gain += reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred)
+            g = _or_opt_pass(cost, tour, k, tmp)
+        gain += _reselect_nodes(cost, offsets, nodes, cluster, tour, k, dist, pred)
         if gain <= 0.0:
-            return tour_length(cost, tour, k)
+            return _tour_length(cost, tour, k)
 
 
 class LocalSearch:
-    """The buffers of :func:`local_search_kernel` for one instance, allocated once.
+    """The buffers of :func:`_local_search_kernel` for one instance, allocated once.
+
+    Raises
+    ------
+    Nothing: :meth:`run` trusts its tour (use :func:`local_search` to have it checked).
 
     Examples
     --------
@@ -298,12 +310,16 @@ class LocalSearch:
 
     def run(self, tour: np.ndarray) -> float:
         """Improve ``tour`` (int64, length k, starting at 0) in place; return its cost."""
-        return float(local_search_kernel(self.cost, self.offsets, self.nodes, self.cluster, self.mirror, tour,
+        return float(_local_search_kernel(self.cost, self.offsets, self.nodes, self.cluster, self.mirror, tour,
                                          self.k, self.pre, self.tmp, self.dist, self.pred))
 
 
 def nearest_neighbour(instance: GTSPInstance) -> list[int]:
     """The nearest-neighbour tour: from the dock, always the nearest node of an unvisited cluster.
+
+    Raises
+    ------
+    Nothing of its own (the instance validated itself).
 
     Examples
     --------
@@ -315,7 +331,7 @@ def nearest_neighbour(instance: GTSPInstance) -> list[int]:
     """
     tour = np.empty(instance.n_clusters, dtype=np.int64)
     seen = np.empty(instance.n_clusters, dtype=np.bool_)
-    nearest_neighbour_kernel(instance.cost, instance.cluster, instance.n_clusters, tour, seen)
+    _nearest_neighbour_kernel(instance.cost, instance.cluster, instance.n_clusters, tour, seen)
     return tour.tolist()
 
 
@@ -371,7 +387,18 @@ _compiled = False
 
 
 def ensure_compiled() -> float:
-    """Load (or compile) this module's kernels once per process; return the seconds it took."""
+    """Load (or compile) this module's kernels once per process; return the seconds it took.
+
+    Raises
+    ------
+    Nothing of its own (numba's errors if the kernels cannot compile).
+
+    Examples
+    --------
+    >>> from antpath.coverage.order.nn2opt import ensure_compiled
+    >>> ensure_compiled() >= 0.0
+    True
+    """
     global _compiled
     if _compiled:
         return 0.0

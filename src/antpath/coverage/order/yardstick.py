@@ -50,6 +50,10 @@ TIME_LIMIT_S = 10.0
 def exact_fits(instance: GTSPInstance) -> bool:
     """True when Held-Karp takes the instance (see :func:`.exact.check_size`).
 
+    Raises
+    ------
+    Nothing of its own.
+
     Examples
     --------
     >>> from antpath.coverage.order.generate import random_instance
@@ -62,6 +66,10 @@ def exact_fits(instance: GTSPInstance) -> bool:
 
 def integer_costs(cost: np.ndarray) -> np.ndarray:
     """Costs in whole millimetres (``SCALE``), infinite transits as ``UNREACHABLE``.
+
+    Raises
+    ------
+    Nothing of its own.
 
     Examples
     --------
@@ -81,6 +89,11 @@ def ortools_tour(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT,
 
     The search starts from ``start`` (a tour, dock first) when given, else from OR-tools'
     path-cheapest-arc construction.
+
+    Raises
+    ------
+    ModuleNotFoundError
+        When OR-tools (a dependency of antpath) is not installed.
 
     Examples
     --------
