@@ -75,7 +75,7 @@ def test_fixed_evaporation_keeps_rho0_over_the_run():
 
 
 def watch(grid, start, goal, preset, **kwargs):
-    """A run and the pheromone before (tau_0) and after every iteration's update."""
+    """A run and the pheromone before (Table 1's tau_0; not the automatic one of acs and mmas) and after every update."""
     snapshots, rhos = [], []
 
     def record(view):
@@ -182,10 +182,10 @@ def test_deadlocked_ants_are_counted_and_left_out_of_the_update(preset):
 
 
 # -- the ablation switches: each turns off one rule, as the run shows it --------------------
-def greedy_walk(grid: GridMap, start, goal, directional: bool) -> list:
+def greedy_walk(grid: GridMap, start, goal, directional: bool, reading: str = "interior") -> list:
     """The walk of an ant that always takes the move of largest eta (q0 = 1 on uniform tau)."""
     moves = grid.neighbours().cells
-    eta = edge_heuristic(moves, grid.width, grid.index(goal), directional=directional)
+    eta = edge_heuristic(moves, grid.width, grid.index(goal), directional=directional, direction_reading=reading)
     cell, seen, walk = grid.index(start), {grid.index(start)}, [start]
     while cell != grid.index(goal):
         allowed = [d for d in range(8) if moves[cell, d] >= 0 and moves[cell, d] not in seen]
@@ -225,3 +225,109 @@ def test_tiaco_ablation_switches_change_one_rule_each():
         if adaptive:
             assert r.history["rho"] == pytest.approx(formula_6_schedule(r.history, 0.6, 2, 6, 12, 1, 1)), name
     assert PRESETS["tiaco"].directional
+
+
+# -- the run's wiring: what run_colony builds from a config and a move rule ----------------
+def test_rho_over_a_run_of_one_ant_follows_formula_6():
+    # one ant: an iteration with one arrival can be "worse", and stage 3 then moves rho
+    r = antpath.plan(antpath.load_map("demo20"), algorithm="tiaco", seed=2, ants=1, n_ta=2, n_tb=6, iterations=20,
+                     stagnation_a=2, stagnation_b=50)
+    _, worse = stagnation_and_worse(r.history)
+    assert any(worse[n - 1] for n in range(7, 21)), "a stage-3 iteration triggered by 'worse' alone"
+    assert r.history["rho"] == pytest.approx(formula_6_schedule(r.history, 0.6, 2, 6, 20, 2, 50), rel=1e-12)
+
+
+def test_iterations_without_arrivals_count_as_stagnant_and_never_as_worse():
+    # one ant on the stub corridor deadlocks half the time; every arrived walk has the same length
+    grid = stub_corridor()
+    r = antpath.plan(grid, (1, 0), (1, 6), algorithm="tiaco", seed=12, ants=1, beta=0.0, n_ta=1, n_tb=8,
+                     iterations=24, stagnation_a=3, stagnation_b=50)
+    arrived = r.history["arrived"]
+    assert arrived[:2] == [0, 0], "the run must start with two iterations without an arrival"
+    assert 0 in arrived[8:] and 1 in arrived[8:]
+    assert r.history["rho"] == pytest.approx(formula_6_schedule(r.history, 0.6, 1, 8, 24, 3, 50), rel=1e-12)
+
+
+def test_run_colony_applies_overrides_and_checks_the_seed():
+    from antpath.aco.colony import run_colony
+
+    grid = antpath.load_map("demo20")
+    r = run_colony(grid, (0, 0), (19, 19), PRESETS["aco"], seed=1, iterations=3, ants=4)
+    assert len(r.history["arrived"]) == 3 and max(r.history["arrived"]) <= 4 and r.parameters["ants"] == 4
+    for seed in (-1, True, 1.5, "1"):
+        with pytest.raises(antpath.InvalidParameter, match="seed must be a non-negative whole number"):
+            run_colony(grid, (0, 0), (19, 19), PRESETS["aco"], seed=seed)
+
+
+@pytest.mark.parametrize("preset", ["aco", "tiaco", "acs"])
+def test_a_colony_already_at_the_goal_reports_every_iteration(preset):
+    grid = GridMap(np.zeros((4, 4), dtype=bool), resolution=0.5)
+    r = antpath.plan(grid, (2, 1), (2, 1), algorithm=preset, seed=7, ants=6, iterations=5)
+    assert r.found and r.path == [(2, 1)] and r.length == 0.0 and r.turns == 0 and r.seed == 7
+    assert r.algorithm == preset and r.first_best_iteration == 1 and r.resolution == 0.5
+    assert r.parameters["ants"] == 6 and r.seconds >= 0
+    assert r.history == {"best": [0.0] * 5, "best_so_far": [0.0] * 5, "mean": [0.0] * 5,
+                         "rho": [PRESETS[preset].rho] * 5, "arrived": [6] * 5, "deadlocked": [0] * 5,
+                         "steps": [0] * 5, "retreats": [0] * 5}
+
+
+def test_tau0_is_table_1_or_the_automatic_value():
+    grid = GridMap(np.zeros((30, 30), dtype=bool))
+    # ACS: Q / (n_free * L_est), L_est = the octile distance start-goal; an edge no ant touched keeps it
+    acs = antpath.plan(grid, algorithm="acs", seed=0, ants=1, iterations=1)
+    assert acs.pheromone[grid.index((0, 29)), 4] == pytest.approx(10.0 / (900 * 29 * math.sqrt(2)), rel=1e-12)
+    # Table 1's tau_0 (any positive value, also under 1) is taken as given
+    aco = antpath.plan(grid, algorithm="aco", seed=0, ants=1, iterations=1, initial_pheromone=0.5)
+    assert aco.pheromone[grid.index((0, 29)), 4] == pytest.approx(0.5 * 0.4, rel=1e-12)
+    # MMAS: tau_0 = Q / (rho * L_est); an untouched edge evaporates once, inside [tau_min, tau_max]
+    mmas = antpath.plan(grid, algorithm="mmas", seed=0, ants=1, iterations=1)
+    tau_max = 10.0 / (0.1 * mmas.length)
+    root = 0.05 ** (1.0 / (len(mmas.path) - 1))
+    tau_min = tau_max * (1 - root) / (3 * root)
+    expected = min(max(0.9 * 10.0 / (0.1 * 29 * math.sqrt(2)), tau_min), tau_max)
+    assert mmas.pheromone[grid.index((0, 29)), 4] == pytest.approx(expected, rel=1e-12)
+
+
+def test_the_move_rule_reaches_the_colony():
+    from antpath.aco.colony import run_colony
+
+    # the only way from (0, 0) to (1, 1) cuts the corner between two blocked cells
+    pinch = GridMap(np.array([[0, 1], [1, 0]], dtype=bool))
+    assert not run_colony(pinch, (0, 0), (1, 1), PRESETS["aco"], seed=0, iterations=2).found  # default: no cutting
+    cut = run_colony(pinch, (0, 0), (1, 1), PRESETS["aco"], seed=0, iterations=2, rule={"corner_cutting": True})
+    assert cut.found and cut.length == pytest.approx(math.sqrt(2))
+    room = GridMap(np.zeros((5, 5), dtype=bool))
+    four = run_colony(room, (0, 0), (4, 4), PRESETS["aco"], seed=0, iterations=3, rule={"connectivity": 4})
+    assert four.found and all(abs(a[0] - b[0]) + abs(a[1] - b[1]) == 1 for a, b in zip(four.path, four.path[1:]))
+    eight = run_colony(room, (0, 0), (4, 4), PRESETS["aco"], seed=0, iterations=3)
+    assert any(a[0] != b[0] and a[1] != b[1] for a, b in zip(eight.path, eight.path[1:]))
+
+
+@pytest.mark.parametrize("reading", ["interior", "deviation"])
+def test_the_direction_reading_reaches_the_heuristic(reading):
+    grid = GridMap(np.zeros((6, 9), dtype=bool))
+    start, goal = (0, 0), (5, 3)
+    expected = greedy_walk(grid, start, goal, True, reading)
+    other = greedy_walk(grid, start, goal, True, {"interior": "deviation", "deviation": "interior"}[reading])
+    assert expected != other, "the map must tell the two readings apart"
+    r = antpath.plan(grid, start, goal, algorithm="tiaco", seed=0, ants=1, iterations=1, q0=1.0,
+                     direction_reading=reading)
+    assert r.path == expected
+
+
+def test_acs_local_update_pulls_walked_edges_back_to_tau0():
+    grid = GridMap(np.zeros((6, 9), dtype=bool))
+    start, goal = (0, 0), (5, 3)
+    walk = greedy_walk(grid, start, goal, False)
+    r, snapshots, rhos = watch(grid, start, goal, "acs", seed=0, ants=1, iterations=2, q0=1.0)
+    assert r.path == walk
+    tau0 = 10.0 / (54 * (2 + 3 * math.sqrt(2)))  # Q / (n_free * octile distance), ACS's automatic tau_0
+    assert snapshots[1][grid.index((0, 8)), 4] == pytest.approx(tau0, rel=1e-12)  # an edge no ant walked
+    gain = 0.1 * 10.0 / r.length
+    edges = [(grid.index(a), move_between(a, b)) for a, b in zip(walk, walk[1:])]
+    # iteration 1: the local update (tau0 -> tau0) leaves tau0, then the global one
+    after_1 = 0.9 * tau0 + gain
+    assert all(snapshots[1][e] == pytest.approx(after_1, rel=1e-12) for e in edges)
+    # iteration 2: the same greedy walk; local update 0.9 tau + 0.1 tau0, then the global one
+    after_2 = 0.9 * (0.9 * after_1 + 0.1 * tau0) + gain
+    assert all(snapshots[2][e] == pytest.approx(after_2, rel=1e-12) for e in edges)
