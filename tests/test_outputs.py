@@ -127,7 +127,8 @@ def test_bad_campaign_input_is_one_line_exit_2(capsys, tmp_path, holder, name):
     argv = [a.replace("{tmp}", str(tmp_path)) for a in case.argv]
     code, out, err = run(capsys, *argv)
     assert_one_line_error(code, out, err, [w.replace("{pid}", str(pid)) for w in case.words])
-    assert not (tmp_path / "o" / "runs.csv").exists()  # refused before any run
+    runs = tmp_path / "o" / "runs.csv"  # refused before any run, nothing replaced
+    assert runs.read_text() == case.files["o/runs.csv"] if "o/runs.csv" in case.files else not runs.exists()
 
 
 def test_every_campaign_case_is_a_row_of_docs_errors_md():
