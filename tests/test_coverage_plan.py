@@ -7,13 +7,15 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.sparse.csgraph import dijkstra
 
 import antpath
 from antpath.coverage.planner import STAGES, cover
 from antpath.coverage.transit import MaskGraph
 from antpath.coverage.validate import InvalidCoverPath, validate_cover_path
-from antpath.errors import InvalidParameter, StartNotReachable
+from antpath.errors import InvalidParameter, NothingAdmissible, StartNotReachable
 from antpath.grid import GridMap
 
 
@@ -180,3 +182,18 @@ def test_degenerate_maps(blocked, radius, edges, check_cover):
     for order in ("nn2opt", "aco", "best"):
         r = check_cover(cover(GridMap(blocked), robot_radius=radius, order=order, edges=edges, seed=1))
         assert r.coverage == 1.0
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 100_000), st.sampled_from([0, 0.5, 1.0, 1.5, 2.0]), st.booleans())
+def test_random_maps_give_valid_paths(seed, radius, edges):
+    rng = np.random.default_rng(seed)
+    h, w = (int(x) for x in rng.integers(3, 22, 2))
+    blocked = rng.random((h, w)) < rng.uniform(0, 0.35)
+    try:
+        r = cover(GridMap(blocked), robot_radius=radius, order="nn2opt", edges=edges, yardstick=False)
+    except NothingAdmissible:
+        return
+    assert validate_cover_path(r.path, r.reachable, r.start) == []
+    # random noise is the hardest case for lanes; real plans stay above 99.7 % (docs/coverage.md)
+    assert r.coverage >= 0.95
