@@ -218,6 +218,11 @@ def test_jobs_are_bounded_by_the_cores_and_the_runs():
         assert clamp_jobs(1, 10) == 1 and clamp_jobs(0, 1000) == min(cores, 1000)
 
 
+def test_jobs_beside_a_scheduler_says_it_has_no_effect(tmp_path, dask_client):
+    with pytest.warns(AntpathWarning, match="--jobs 2 has no effect with --scheduler"):
+        run_campaign(SPECS[:1], tmp_path / "runs.csv", jobs=2, scheduler=dask_client, progress=False)
+
+
 def test_jobs_clamp_is_one_line_on_stderr_for_campaign_commands(capsys, tmp_path):
     code, _, err = run(capsys, "reproduce", "--quick", "--maps", "demo20", "--algorithms", "aco", "--seeds", "1",
                        "--jobs", "100000", "--out", tmp_path, "--no-progress")

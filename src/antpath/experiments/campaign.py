@@ -822,6 +822,9 @@ def run_campaign(
         clamp_jobs(jobs, len(specs))  # a bad value fails before the folder is touched
     if isinstance(scheduler, str):  # a Client object means dask is there
         _require_dask()
+    if scheduler is not None and jobs != 1:
+        warnings.warn(f"--jobs {jobs} has no effect with --scheduler: the cluster's workers run the runs",
+                      AntpathWarning, stacklevel=2)
     with hold_folder(path.parent):
         return _run_held(specs, path, jobs, scheduler, resume, overwrite, progress, row_fn, label)
 
