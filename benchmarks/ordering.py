@@ -9,7 +9,7 @@ table: the colony's median gap with each rule switched in turn (adaptive rho on,
 others off; the defaults have adaptive rho off, the rest on), and the same without the
 local search, where the pheromone rules carry the whole search.
 
-    python benchmarks/ordering.py [--sizes 10,20,40,60,90,120] [--variants 4,8] [--seeds 10]
+    python benchmarks/ordering.py [--sizes 10,15,20,40,60,90,120] [--variants 4,8] [--seeds 10]
                                   [--ablation] [--time-limit 10] [--set beta=3 ...]
 
 Gaps are (cost - yardstick) / yardstick; a negative gap means the solver beat the yardstick.
@@ -93,7 +93,7 @@ def ablation_table(instances, refs: dict, seeds: int, params: dict) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--sizes", default="10,20,40,60,90,120", help="clusters per instance, comma-separated")
+    parser.add_argument("--sizes", default="10,15,20,40,60,90,120", help="clusters per instance, comma-separated")
     parser.add_argument("--variants", default="4,8", help="sweep variants per cell: 4, 8 or both")
     parser.add_argument("--seeds", type=int, default=10, help="colony seeds per instance")
     parser.add_argument("--instance-seed", type=int, default=1, help="seed of the instance generator")

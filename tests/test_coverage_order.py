@@ -97,8 +97,8 @@ def test_nearest_neighbour_takes_the_nearest_node_of_an_unvisited_cluster():
 
 
 def test_exact_refuses_large_instances_with_a_clear_error():
-    inst = random_instance(0, 14, 1)
-    with pytest.raises(InstanceTooLarge, match="at most 13 clusters besides the dock, this instance has 14"):
+    inst = random_instance(0, 17, 1)
+    with pytest.raises(InstanceTooLarge, match="at most 16 clusters besides the dock, this instance has 17"):
         solve_order(inst, "exact")
     with pytest.raises(InstanceTooLarge, match="at most 3 clusters"):
         solve_order(random_instance(0, 4, 1), "exact", max_clusters=3)

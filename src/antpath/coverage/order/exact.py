@@ -30,8 +30,9 @@ from ...errors import InstanceTooLarge, NoPath
 from .instance import GTSPInstance, OrderResult
 from .nn2opt import cluster_arrays
 
-#: the most clusters besides the dock the exact solver takes (2**13 x n states)
-MAX_CLUSTERS = 13
+#: the most clusters besides the dock the exact solver takes: 2**16 x n states, 65 MiB and
+#: about half a second at 8 variants per cell (measured)
+MAX_CLUSTERS = 16
 #: the largest dynamic-programming table it allocates
 MAX_TABLE_BYTES = 512 * 2**20
 
@@ -117,7 +118,7 @@ def check_size(instance: GTSPInstance, max_clusters: int = MAX_CLUSTERS) -> None
     >>> check_size(GTSPInstance(cost=np.zeros((20, 20)), cluster=np.arange(20)))
     Traceback (most recent call last):
     ...
-    antpath.errors.InstanceTooLarge: the exact ordering takes at most 13 clusters besides the dock, ...
+    antpath.errors.InstanceTooLarge: the exact ordering takes at most 16 clusters besides the dock, ...
     """
     m = instance.n_clusters - 1
     if m > max_clusters:

@@ -8,7 +8,7 @@ Methods:
   deterministic, no parameters.
 - ``"yardstick"``: exact Held-Karp when small, else OR-tools polished, never worse than
   nn2opt (:mod:`.yardstick`); parameters ``solution_limit``, ``time_limit_s``.
-- ``"exact"``: Held-Karp (:mod:`.exact`), refused above ``max_clusters`` (default 13).
+- ``"exact"``: Held-Karp (:mod:`.exact`), refused above ``max_clusters`` (default 16).
 
 Examples
 --------
