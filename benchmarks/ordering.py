@@ -28,7 +28,9 @@ from antpath.coverage.order.solve import solve_order
 #: one rule switched at a time, from the defaults (adaptive rho off, the rest on)
 ABLATION = {
     "default": {},
-    "adaptive_rho on": {"adaptive_rho": True},
+    "adaptive_rho on": {"adaptive_rho": True},  # formula 6 as printed: stage 2 = rho0**n
+    "adaptive_rho on, rho0^(n/nTb)": {"adaptive_rho": True, "stage2": "n_over_ntb"},
+    "adaptive_rho on, rho0^(nTb/n)": {"adaptive_rho": True, "stage2": "ntb_over_n"},
     "high_quality off": {"high_quality": False},
     "weakening off": {"weakening": False},
 }
