@@ -264,6 +264,42 @@ def _anchor(sweep: RoomSweep) -> tuple[int, int]:
     return int(rows[i]) + sweep.offset[0], int(cols[i]) + sweep.offset[1]
 
 
+#: above this many reachable cells the room tour is planned on a coarser grid
+COARSE_TOUR_CELLS = 300_000
+
+
+def tour_distances(reachable: np.ndarray, anchors: list, full: MaskGraph) -> np.ndarray:
+    """Transit lengths (cells) between the dock and the rooms' anchors, for the room tour.
+
+    Exact on the reachable set; on maps with more than ``COARSE_TOUR_CELLS`` reachable cells,
+    on a grid ``f`` times coarser (a coarse cell is reachable when any of its cells is; 4-
+    adjacent cells stay connected), times ``f``: the room order only needs to be good, and
+    exact lengths from every anchor would search the whole map once per room.
+
+    Raises
+    ------
+    InvalidParameter
+        Never for anchors on reachable cells.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> reach = np.ones((4, 4), bool)
+    >>> tour_distances(reach, [(0, 0), (0, 3)], MaskGraph(reach)).tolist()
+    [[0.0, 3.0], [3.0, 0.0]]
+    """
+    n = int(reachable.sum())
+    if n <= COARSE_TOUR_CELLS:
+        return full.distances(anchors, anchors)
+    f = int(math.ceil(math.sqrt(n / (COARSE_TOUR_CELLS / 3))))
+    h, w = reachable.shape
+    padded = np.zeros((-(-h // f) * f, -(-w // f) * f), bool)
+    padded[:h, :w] = reachable
+    coarse = padded.reshape(padded.shape[0] // f, f, padded.shape[1] // f, f).any(axis=(1, 3))
+    cells = np.asarray(anchors, np.int64) // f
+    return MaskGraph(coarse).distances(cells, cells) * f
+
+
 def room_tour(cost: np.ndarray) -> list[int]:
     """Rooms 1..k in visiting order from the dock (node 0) and back: exact up to 7 rooms, else
     nearest neighbour then 2-opt.
@@ -376,7 +412,7 @@ class _Plan:
         dock = self.space.start
         with self.clock("cost_matrix"):
             anchors = [dock] + [_anchor(s) for s in self.sweeps]
-            d = self.full.distances(anchors, anchors)
+            d = tour_distances(self.space.reachable, anchors, self.full)
         with self.clock("ordering"):
             visit = room_tour(d)
         at = dock

@@ -36,16 +36,11 @@ MOVE_LENGTH = np.array([1.0 if dr == 0 or dc == 0 else SQRT2 for dr, dc in MOVES
 
 
 @njit(cache=True)
-def bucket_dijkstra(nbr, length, source, is_target, n_targets, dist, pred, settled):  # pragma: no cover
+def bucket_dijkstra(nbr, length, source, is_target, n_targets, dist, pred, settled, node, nxt):  # pragma: no cover
     """Distances from ``source``, stopping once ``n_targets`` cells with ``is_target`` are
-    settled (all of them when n_targets <= 0 is not reached); fills dist and pred."""
-    n = nbr.shape[0]
-    dist[:] = np.inf
-    pred[:] = -1
-    settled[:] = False
-    cap = 8 * n + 8
-    node = np.empty(cap, np.int64)
-    nxt = np.empty(cap, np.int64)
+    settled; fills dist and pred. They must come in reset (inf, -1, False); every cell
+    touched is listed in ``node[:used]`` (``used`` is returned) so :func:`reset` can undo
+    exactly those, not the whole map: a short transit on a large map stays cheap."""
     heads = np.full(3, -1, np.int64)  # moves are shorter than 2: a ring of 3 buckets suffices
     used = 0
     dist[source] = 0.0
@@ -64,7 +59,7 @@ def bucket_dijkstra(nbr, length, source, is_target, n_targets, dist, pred, settl
             if is_target[u]:
                 n_targets -= 1
                 if n_targets == 0:
-                    return
+                    return used
             for d in range(8):
                 v = nbr[u, d]
                 if v < 0 or settled[v]:
@@ -78,24 +73,32 @@ def bucket_dijkstra(nbr, length, source, is_target, n_targets, dist, pred, settl
                     heads[b] = used
                     used += 1
         k += 1
+    return used
 
 
 @njit(cache=True)
-def many_sources(nbr, length, sources, targets, out):  # pragma: no cover - compiled
+def reset(node, used, dist, pred, settled):  # pragma: no cover - compiled
+    for e in range(used):
+        v = node[e]
+        dist[v] = np.inf
+        pred[v] = -1
+        settled[v] = False
+
+
+@njit(cache=True)
+def many_sources(nbr, length, sources, targets, out, dist, pred, settled, node, nxt):  # pragma: no cover
     """out[i, j] = distance from sources[i] to targets[j]."""
     n = nbr.shape[0]
-    dist = np.empty(n)
-    pred = np.empty(n, np.int64)
-    settled = np.empty(n, np.bool_)
     is_target = np.zeros(n, np.bool_)
     for j in range(targets.shape[0]):
         is_target[targets[j]] = True
     n_targets = int(is_target.sum())
     for i in range(sources.shape[0]):
         # the search stops once every target is settled: transits to a nearby room are cheap
-        bucket_dijkstra(nbr, length, sources[i], is_target, n_targets, dist, pred, settled)
+        used = bucket_dijkstra(nbr, length, sources[i], is_target, n_targets, dist, pred, settled, node, nxt)
         for j in range(targets.shape[0]):
             out[i, j] = dist[targets[j]]
+        reset(node, used, dist, pred, settled)
 
 
 class MaskGraph:
@@ -118,19 +121,24 @@ class MaskGraph:
         self.cells = np.column_stack([rows, cols])
         self.index[rows, cols] = np.arange(len(rows))
         padded = np.pad(self.mask, 1)
-        src, dst, cost = [], [], []
         self.nbr = np.full((len(rows), 8), -1, np.int64)
         for d, (dr, dc) in enumerate(MOVES.tolist()):
             ok = padded[1 + dr:1 + dr + h, 1 + dc:1 + dc + w] & self.mask
             if dr and dc:  # a diagonal needs both orthogonal cells (no corner cutting)
                 ok &= padded[1 + dr:1 + dr + h, 1:1 + w] & padded[1:1 + h, 1 + dc:1 + dc + w]
             r, c = np.nonzero(ok)
-            src.append(self.index[r, c])
-            dst.append(self.index[r + dr, c + dc])
-            self.nbr[src[-1], d] = dst[-1]
-            cost.append(np.full(len(r), SQRT2 if dr and dc else 1.0))
-        n = len(rows)
-        self.graph = csr_matrix((np.concatenate(cost), (np.concatenate(src), np.concatenate(dst))), shape=(n, n))
+            self.nbr[self.index[r, c], d] = self.index[r + dr, c + dc]
+        self._graph = None
+        self._workspace = None
+
+    @property
+    def graph(self) -> csr_matrix:
+        """The same moves as a sparse matrix (for ``scipy.sparse.csgraph``), built on demand."""
+        if self._graph is None:
+            src, move = np.nonzero(self.nbr >= 0)
+            n = self.n_nodes
+            self._graph = csr_matrix((MOVE_LENGTH[move], (src, self.nbr[src, move])), shape=(n, n))
+        return self._graph
 
     @property
     def n_nodes(self) -> int:
@@ -153,7 +161,7 @@ class MaskGraph:
         ok_dst = np.flatnonzero(dst >= 0)
         if len(ok_src) and len(ok_dst):
             block = np.empty((len(ok_src), len(ok_dst)))
-            many_sources(self.nbr, MOVE_LENGTH, src[ok_src], dst[ok_dst], block)
+            many_sources(self.nbr, MOVE_LENGTH, src[ok_src], dst[ok_dst], block, *self._work())
             out[np.ix_(ok_src, ok_dst)] = block
         return out
 
@@ -167,14 +175,25 @@ class MaskGraph:
             raise NoPath(f"no transit from {tuple(a)} to {tuple(b)}: a cell is outside this part of the map")
         if na == nb:
             return np.array([a], np.int64).reshape(1, 2)
-        n = self.n_nodes
-        dist, pred, settled = np.empty(n), np.empty(n, np.int64), np.empty(n, np.bool_)
-        is_target = np.zeros(n, np.bool_)
+        work = self._work()
+        dist, pred = work[0], work[1]
+        is_target = np.zeros(self.n_nodes, np.bool_)
         is_target[nb] = True
-        bucket_dijkstra(self.nbr, MOVE_LENGTH, na, is_target, 1, dist, pred, settled)
-        if not math.isfinite(dist[nb]):
-            raise NoPath(f"no transit from {tuple(a)} to {tuple(b)} on the reachable cells")
+        used = bucket_dijkstra(self.nbr, MOVE_LENGTH, na, is_target, 1, *work)
+        found = math.isfinite(dist[nb])
         chain = [nb]
-        while chain[-1] != na:
+        while found and chain[-1] != na:
             chain.append(int(pred[chain[-1]]))
+        reset(work[3], used, dist, pred, work[2])
+        if not found:
+            raise NoPath(f"no transit from {tuple(a)} to {tuple(b)} on the reachable cells")
         return self.cells[chain[::-1]] + self.offset
+
+    def _work(self) -> tuple:
+        """Search arrays kept between searches (reset after each one, cell by cell)."""
+        if self._workspace is None:
+            n = self.n_nodes
+            cap = 8 * n + 8  # a cell is pushed at most once per neighbour settling
+            self._workspace = (np.full(n, np.inf), np.full(n, -1, np.int64), np.zeros(n, np.bool_),
+                               np.empty(cap, np.int64), np.empty(cap, np.int64))
+        return self._workspace
