@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from antpath.coverage.order.exact import solve_exact
 from antpath.coverage.order.generate import coverage_instance, random_instance
 from antpath.coverage.order.instance import GTSPInstance
-from antpath.coverage.order.nn2opt import local_search, nearest_neighbour
+from antpath.coverage.order.nn2opt import local_search, mirrors, nearest_neighbour
 from antpath.coverage.order.reference import brute_force
 from antpath.coverage.order.solve import solve_order, yardstick
 from antpath.errors import InstanceTooLarge, InvalidParameter, NoPath
@@ -176,3 +176,12 @@ def test_impossible_transits():
     assert solve_order(inst, "aco", seed=0, iterations=3).cost == np.inf
     with pytest.raises(NoPath, match="no ordering has a finite transit cost"):
         solve_order(inst, "exact")
+
+
+def test_mirrors_are_the_same_cell_swept_from_the_other_end():
+    inst = coverage_instance(seed=8, n_clusters=9, variants=8)
+    m = mirrors(inst)
+    nodes = np.arange(1, inst.n_nodes)
+    assert (inst.cluster[m] == inst.cluster).all() and (m[nodes] != nodes).all()
+    # b's mirror enters where b leaves and leaves where b enters: both transits are empty
+    assert (inst.cost[nodes, m[nodes]] == 0).all() and (inst.cost[m[nodes], nodes] == 0).all()
