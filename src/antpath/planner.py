@@ -123,6 +123,15 @@ def _endpoints(original: GridMap, grid: GridMap, start: Any, goal: Any) -> tuple
     return start, goal
 
 
+def _map_and_endpoints(grid: Any, start: Any, goal: Any, robot_radius: Any, robot_radius_m: Any,
+                       ) -> tuple[GridMap, Cell, Cell]:
+    """The map the plan runs on (inflated by the radius, if any) and its checked start and goal."""
+    original = grid = as_grid(grid)
+    if robot_radius is not None or robot_radius_m is not None:
+        grid = original.inflate(robot_radius, robot_radius_m=robot_radius_m)
+    return (grid, *_endpoints(original, grid, start, goal))
+
+
 def _rule(connectivity: Any, corner_cutting: Any) -> dict[str, Any]:
     if connectivity not in (4, 8) or isinstance(connectivity, bool):
         raise InvalidParameter(f"connectivity must be 4 or 8, got {connectivity!r}")
@@ -152,6 +161,26 @@ def _yardstick(grid: GridMap, start: Cell, goal: Cell, rule: dict[str, Any], res
     return truth.found
 
 
+def _colony(grid: GridMap, start: Cell, goal: Cell, rule: dict[str, Any], config: ColonyConfig, seed: int,
+            on_iteration: Any, optimum: bool, look: bool) -> tuple[PlanResult, bool | None]:
+    """A colony run and, with ``optimum``, its yardstick; (result, whether a path exists).
+
+    Without ``optimum`` a failed run leaves the answer unknown (None) unless ``look``
+    asks for it (one A*, for ``raise_on_no_path``).
+    """
+    from .aco.colony import check_run_memory, run_colony
+
+    check_run_memory(grid, config)  # before anything runs: refuse what cannot run at all
+    if optimum:
+        exact.check_memory(grid.n_cells, "astar")
+    result = run_colony(grid, start, goal, config, seed=seed, rule=rule, on_iteration=on_iteration)
+    if not optimum:
+        if result.found or not look:
+            return result, True if result.found else None
+        return result, exact.astar(grid, start, goal, **rule).found
+    return result, _yardstick(grid, start, goal, rule, result)
+
+
 def plan(
     grid: GridMap | Any,
     start: Cell | None = None,
@@ -173,33 +202,28 @@ def plan(
     Parameters
     ----------
     grid : GridMap or array-like
-        The map (see :func:`antpath.load_map`), or a 2-D array or list of lists
-        (True / nonzero = obstacle, as 1 in the text format).
+        The map (:func:`antpath.load_map`), or a 2-D array or list of lists (True / nonzero = obstacle).
     algorithm : str
         ``dijkstra``, ``astar`` or a colony preset (``aco``, ``tiaco``, ``acs``, ``mmas``, ...).
     seed : int
-        Seed of the colony's random generator (ignored by exact planners). The same seed
-        gives the same result, bit for bit; without one a fresh seed is drawn and returned
-        in ``result.seed``.
+        Colonies' random seed: the same seed, the same result bit for bit; without one a
+        fresh seed is drawn and returned in ``result.seed``. Exact planners ignore it.
     robot_radius, robot_radius_m : float
         Inflate obstacles by this radius in cells or metres before planning.
     raise_on_no_path : bool
         Raise :class:`antpath.errors.NoPath` instead of returning ``found=False``.
     on_iteration : callable
-        Colony planners only: called after every iteration with an
-        :class:`antpath.aco.colony.IterationView` (pheromone, walks, rho), for animations.
+        Colonies: called with an :class:`antpath.aco.colony.IterationView` after every iteration.
     optimum : bool
-        Colony planners only: put the exact optimum beside the result (one A* from start
-        to goal after the run, its time in ``result.optimum_seconds``). False skips it:
-        ``optimal_length`` and ``gap`` are then None. Exact planners are their own optimum.
+        Colonies: the exact optimum beside the result (one A* after the run, timed in
+        ``result.optimum_seconds``); False skips it. Exact planners are their own optimum.
     **parameters
         Colony parameters (``ants``, ``iterations``, ``alpha``, ``beta``, ``rho``, ...).
 
     Returns
     -------
     PlanResult
-        With ``optimal_length``, the exact optimum under the same move rule (None when
-        no path exists, or with ``optimum=False``).
+        ``optimal_length``: the exact optimum (None: no path, or ``optimum=False``).
 
     Examples
     --------
@@ -210,40 +234,28 @@ def plan(
     Raises
     ------
     OutsideMap, StartOccupied, GoalOccupied
-        When start or goal lies outside the map or in an obstacle (after inflation: the
-        message then names the nearest cell clear of it).
+        Start or goal outside the map or blocked (after inflation: with the nearest clear cell).
     InvalidParameter
-        For an unknown algorithm, a bad seed or colony parameter, colony parameters given to
-        an exact planner, a robot radius given both in cells and metres (or in metres on a
-        map without a resolution), or corner cutting under connectivity 4.
+        An unknown algorithm, a bad seed or colony parameter, colony parameters for an exact
+        planner, a radius in cells and metres (or in metres without a resolution), corner
+        cutting under connectivity 4.
     InvalidMap
-        For an array that is not a 2-D grid of numbers or booleans.
+        An array that is not a 2-D grid of numbers or booleans.
     MapTooLarge
         When the run or the exact optimum would not fit in memory (checked before either).
     NoPath
         Only with ``raise_on_no_path=True``, when no path joins start and goal.
     """
-    original = grid = as_grid(grid)
-    if robot_radius is not None or robot_radius_m is not None:
-        grid = original.inflate(robot_radius, robot_radius_m=robot_radius_m)
-    start, goal = _endpoints(original, grid, start, goal)
+    grid, start, goal = _map_and_endpoints(grid, start, goal, robot_radius, robot_radius_m)
     rule = _rule(connectivity, corner_cutting)
     name, config = _planner(algorithm, parameters, on_iteration)
     if config is None:
         exact.check_memory(grid.n_cells, name)
         result = EXACT_PLANNERS[name](grid, start, goal, **rule)
-        result.optimal_length = result.length if result.found else None  # exact: its own optimum
-        exists = result.found
+        result.optimal_length = result.length if (exists := result.found) else None  # its own optimum
     else:
-        from .aco.colony import check_run_memory, run_colony
-
-        check_run_memory(grid, config)  # before anything runs: refuse what cannot run at all
-        if optimum:
-            exact.check_memory(grid.n_cells, "astar")
-        result = run_colony(grid, start, goal, config, seed=resolve_seed(seed), rule=rule, on_iteration=on_iteration)
-        exists = _yardstick(grid, start, goal, rule, result) if optimum else result.found
-        if raise_on_no_path and not exists and not optimum:  # unknown yet: look
-            exists = exact.astar(grid, start, goal, **rule).found
+        result, exists = _colony(grid, start, goal, rule, config, resolve_seed(seed), on_iteration, optimum,
+                                 look=raise_on_no_path)
     if not exists and raise_on_no_path:
         raise NoPath(f"no path joins start {start} and goal {goal} on this map")
     if result.found and not math.isfinite(result.length):  # pragma: no cover - guard
