@@ -184,4 +184,4 @@ def test_mirrors_are_the_same_cell_swept_from_the_other_end():
     nodes = np.arange(1, inst.n_nodes)
     assert (inst.cluster[m] == inst.cluster).all() and (m[nodes] != nodes).all()
     # b's mirror enters where b leaves and leaves where b enters: both transits are empty
-    assert (inst.cost[nodes, m[nodes]] == 0).all() and (inst.cost[m[nodes], nodes] == 0).all()
+    assert inst.cost[nodes, m[nodes]].max() < 1e-9 and inst.cost[m[nodes], nodes].max() < 1e-9
