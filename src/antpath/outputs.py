@@ -82,7 +82,13 @@ def written_by_antpath(path: PathLike) -> bool:
 
 
 def same_file(a: PathLike, b: PathLike) -> bool:
-    """True when ``a`` and ``b`` name the same file (hard links and symlinks included)."""
+    """True when ``a`` and ``b`` name the same file (hard links and symlinks included).
+
+    Files that do not exist yet compare by their resolved paths.
+
+    >>> same_file("out/../fig.png", "fig.png"), same_file("a.png", "b.png")
+    (True, False)
+    """
     try:
         return os.path.samefile(a, b)
     except (OSError, ValueError):
