@@ -197,3 +197,12 @@ def test_random_maps_give_valid_paths(seed, radius, edges):
     assert validate_cover_path(r.path, r.reachable, r.start) == []
     # random noise is the hardest case for lanes; real plans stay above 99.7 % (docs/coverage.md)
     assert r.coverage >= 0.95
+
+
+def test_without_hooks_the_path_is_shorter_and_turns_less(check_cover):
+    with_hooks = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order="nn2opt", yardstick=False))
+    without = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order="nn2opt", yardstick=False,
+                                hooks=False))
+    assert without.length_m < with_hooks.length_m
+    assert without.total_rotation_rad < with_hooks.total_rotation_rad
+    assert without.coverage <= with_hooks.coverage and without.parameters["hooks"] is False

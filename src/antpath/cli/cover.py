@@ -114,6 +114,8 @@ def add_parser(subparsers: Any) -> None:
                    help="lane direction per room: auto (default), 0 (along x) or 90 (along y)")
     p.add_argument("--max-room-m2", type=float, default=60.0, metavar="A",
                    help="rooms above A m^2 are cleaned zone by zone (default 60)")
+    p.add_argument("--no-hooks", action="store_true",
+                   help="skip the hooks along walls across the lanes: about half the turning, ~2 %% less coverage")
     p.add_argument("--edges", action="store_true", help="drive each room's perimeter before its lanes")
     p.add_argument("--order", default="aco", choices=ORDERS, help="ordering method (default aco)")
     p.add_argument("--seed", type=int, metavar="S", help="random seed of the colony")
@@ -161,7 +163,7 @@ def run(args: argparse.Namespace) -> int:
                    sweep_angle=args.sweep_angle if args.sweep_angle == "auto" else int(args.sweep_angle),
                    edges=args.edges, seed=args.seed, lane_overlap=args.lane_overlap, speed_mps=args.speed_mps,
                    turn_speed_radps=args.turn_speed_radps, yardstick=not args.no_yardstick,
-                   max_room_m2=args.max_room_m2)
+                   max_room_m2=args.max_room_m2, hooks=not args.no_hooks)
     orders = ("aco", "nn2opt", "yardstick") if args.order == "all" else (args.order,)
     results = [cover(grid, start, order=o, **options) for o in orders]
     if args.json:

@@ -53,6 +53,7 @@ class CellLanes:
     reach: np.ndarray  # reachable cells in the lane frame (the whole crop)
     sweepable: np.ndarray | None = None  # sweepable cells in the lane frame (trims the hooks)
     radius: float = 0.0
+    hooks: bool = True  # False: no hooks (faster to drive, the strips across the lanes half missed)
 
     @property
     def n_lanes(self) -> int:
@@ -100,7 +101,7 @@ def lane_spacing(radius: float, tool_width: float, lane_overlap: float = 0.1) ->
 
 
 def place_lanes(cell: BCell, reach: np.ndarray, radius: float, spacing: int,
-                sweepable: np.ndarray | None = None) -> CellLanes:
+                sweepable: np.ndarray | None = None, hooks: bool = True) -> CellLanes:
     """The lane columns of one cell (see the module docstring).
 
     Raises
@@ -134,7 +135,7 @@ def place_lanes(cell: BCell, reach: np.ndarray, radius: float, spacing: int,
     for a, b in zip(fixed, fixed[1:] + fixed[-1:]):
         n = max(1, math.ceil((b - a) / spacing)) + 1
         cols.update(int(round(x)) for x in np.linspace(a, b, n))
-    return CellLanes(cell, tuple(sorted(cols)), reach, sweepable, float(radius))
+    return CellLanes(cell, tuple(sorted(cols)), reach, sweepable, float(radius), bool(hooks))
 
 
 def _faces(cell: BCell, reach: np.ndarray, sweepable: np.ndarray | None, inset: int) -> list[int]:
@@ -263,7 +264,7 @@ def _mid(a: int, b: int, step: int, toward_prev: bool) -> int:
 
 def _hook(parts: list, lanes: CellLanes, side: str, col: int, to_col: int) -> None:
     """Out along the boundary from ``col`` to ``to_col`` and back, when a wall borders it there."""
-    if to_col == col:
+    if to_col == col or not lanes.hooks:
         return
     cell = lanes.cell
     lo, hi = sorted((col, to_col))

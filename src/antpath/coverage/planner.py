@@ -64,7 +64,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
           tool_width=None, keepout=None, rooms="auto", sweep_angle="auto", edges: bool = False,
           order: str = "aco", seed: int | None = None, lane_overlap: float = 0.1, speed_mps: float = 0.3,
           turn_speed_radps: float = 0.52, yardstick: bool = True, max_room_m2: float | None = MAX_ROOM_M2,
-          **order_parameters) -> CoverResult:
+          hooks: bool = True, **order_parameters) -> CoverResult:
     """Plan a cleaning path over every reachable cell of ``grid``, from the dock and back.
 
     Parameters
@@ -95,6 +95,10 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
         For the execution time.
     max_room_m2 : float or None
         Rooms above this area are cleaned zone by zone (default 60 m^2; None: never).
+    hooks : bool
+        Walk the strips along walls across the lanes that the joins leave (default). False
+        halves the rotation and execution time on furnished plans but misses about 2 % of
+        the sweepable cells (docs/coverage.md).
     yardstick : bool
         Also solve every instance with the yardstick for ``yardstick_cost`` (its time is
         reported as ``stage_seconds["yardstick"]``, outside ``seconds``).
@@ -130,7 +134,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     with clock("rooms"):
         labels = segment_rooms(space, rooms, max_room_m2=max_room_m2)
     spacing = lane_spacing(space.radius, space.tool_width, lane_overlap)
-    sweeps, cell_labels = _sweeps(space, labels, angles, spacing, speed_mps, turn_speed_radps, clock, edges)
+    sweeps, cell_labels = _sweeps(space, labels, angles, spacing, speed_mps, turn_speed_radps, clock, edges, hooks)
     with clock("cost_matrix"):
         full = MaskGraph(space.reachable)
     plan = _Plan(space, full, sweeps, order, seed, yardstick, edges, order_parameters, clock)
@@ -152,7 +156,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
                   lane_spacing_cells=spacing, lane_overlap=lane_overlap, rooms=rooms if isinstance(rooms, str) else "labels",
                   sweep_angle=sweep_angle, room_angles=[s.angle for s in sweeps], edges=edges, order=order,
                   speed_mps=speed_mps, turn_speed_radps=turn_speed_radps, keepout=keepout is not None,
-                  start_is_default=space.start_is_default, yardstick=yardstick, max_room_m2=max_room_m2,
+                  start_is_default=space.start_is_default, yardstick=yardstick, max_room_m2=max_room_m2, hooks=hooks,
                   **order_parameters)
     return CoverResult(
         path=path, segments=segments, coverage=m.coverage, coverage_free=m.coverage_free, overlap=m.overlap,
@@ -213,7 +217,7 @@ def _check(order, sweep_angle, speed, turn_speed) -> tuple[int, ...]:
 
 
 def _sweeps(space, labels, angles, spacing, speed, turn_speed, clock,
-            edges: bool = False) -> tuple[list[RoomSweep], np.ndarray]:
+            edges: bool = False, hooks: bool = True) -> tuple[list[RoomSweep], np.ndarray]:
     """Decompose and lay lanes in every room, choosing the angle per room.
 
     With ``edges`` the cells the perimeter pass will clean are left out of what hooks and
@@ -240,7 +244,7 @@ def _sweeps(space, labels, angles, spacing, speed, turn_speed, clock,
                 dec = boustrophedon(mask, transposed)
             with clock("lanes"):
                 frame, strip = (reach.T, sweepable.T) if transposed else (reach, sweepable)
-                lanes = [place_lanes(c, frame, space.radius, spacing, strip) for c in dec.cells]
+                lanes = [place_lanes(c, frame, space.radius, spacing, strip, hooks) for c in dec.cells]
                 # estimated sweep time of the cells swept one way (lanes, joins and hooks):
                 # walls across the lanes cost hooks, so this prefers lanes along the long walls
                 estimate = 0.0
