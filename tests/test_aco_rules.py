@@ -331,3 +331,53 @@ def test_acs_local_update_pulls_walked_edges_back_to_tau0():
     # iteration 2: the same greedy walk; local update 0.9 tau + 0.1 tau0, then the global one
     after_2 = 0.9 * (0.9 * after_1 + 0.1 * tau0) + gain
     assert all(snapshots[2][e] == pytest.approx(after_2, rel=1e-12) for e in edges)
+
+
+@pytest.mark.parametrize("backtrack", [False, True])
+def test_history_counts_moves_retreats_and_the_mean_of_arrived_walks(backtrack):
+    # one ant on the stub corridor: it walks 6 moves to the goal, or 5 into the stub and sticks;
+    # backtracking out of the stub costs 2 retreats, each undoing a move: 6 + 2 x 2 = 10 moves
+    r = antpath.plan(stub_corridor(), (1, 0), (1, 6), algorithm="aco", seed=3, ants=1, beta=0.0, iterations=12,
+                     backtrack=backtrack)
+    h = r.history
+    for arrived, steps, retreats, mean, best in zip(h["arrived"], h["steps"], h["retreats"], h["mean"], h["best"]):
+        if arrived:
+            assert mean == best == 6.0
+            assert (steps, retreats) in ({(6, 0), (10, 2)} if backtrack else {(6, 0)})
+        else:
+            assert math.isnan(mean) and (steps, retreats) == (5, 0)
+    assert (2 in h["retreats"]) if backtrack else (0 in h["arrived"])
+
+
+def test_run_colony_result_names_its_run():
+    import time
+
+    from antpath.aco.colony import run_colony
+
+    grid = GridMap(np.zeros((8, 8), dtype=bool), resolution=0.25)
+    for start, goal in (((0, 0), (7, 7)), ((3, 3), (3, 3))):  # a walk, and start at the goal
+        t0 = time.perf_counter()
+        r = run_colony(grid, start, goal, PRESETS["tiaco"], seed=11, ants=5, iterations=3)
+        wall = time.perf_counter() - t0
+        assert r.algorithm == "tiaco" and r.seed == 11 and r.resolution == 0.25 and r.found
+        assert 0 <= r.seconds <= wall  # the run's own time, within the call's
+    lost = run_colony(grid, (0, 0), (7, 7), PRESETS["aco"], seed=1, ants=3, iterations=2, max_steps=3)
+    assert not lost.found and lost.path == [] and lost.length == math.inf and lost.turns == 0
+
+
+def test_memory_guard_counts_cells_and_walk_slots(monkeypatch):
+    import antpath.memory
+    from antpath.aco.colony import check_memory, run_colony
+
+    assert check_memory(10, 2, 3) == 10 * 850 + 2 * (3 + 1) * 5
+    # 100 x 100 open cells, 50 ants: 10000 x 850 + 50 x 10001 x 5 = 11.0 MB; allow 10 MB
+    monkeypatch.setattr(antpath.memory, "memory_budget", lambda: 10e6)
+    grid = GridMap(np.zeros((100, 100), dtype=bool))
+    for goal in ((99, 99), (0, 0)):  # the guard holds also when start is the goal
+        with pytest.raises(antpath.MapTooLarge) as err:
+            run_colony(grid, (0, 0), goal, PRESETS["aco"], seed=0)
+        message = str(err.value)
+        assert "10000 cells x 850 bytes + 50 ants x 10001 walk slots x 5 bytes" in message
+        assert f"about {11_000_050 / 2**30:.1f} GiB" in message
+    # a walk bound shrinks the walk buffers: 8.5 MB + 50 x 11 x 5 fits
+    assert run_colony(grid, (0, 0), (0, 0), PRESETS["aco"], seed=0, max_steps=10).found
