@@ -44,6 +44,7 @@ def maps_with_endpoints(draw):
        corner_cutting=st.booleans(), connectivity=st.sampled_from([8, 8, 4]))
 def test_colony_paths_are_valid_and_never_beat_the_optimum(case, preset, seed, corner_cutting, connectivity):
     grid, start, goal = case
+    corner_cutting = corner_cutting and connectivity == 8  # connectivity 4 has no corners to cut (refused)
     r = antpath.plan(grid, start, goal, algorithm=preset, seed=seed, ants=8, iterations=6,
                      corner_cutting=corner_cutting, connectivity=connectivity)
     exact = antpath.plan(grid, start, goal, algorithm="dijkstra",

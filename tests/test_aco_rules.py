@@ -381,3 +381,27 @@ def test_memory_guard_counts_cells_and_walk_slots(monkeypatch):
         assert f"about {11_000_050 / 2**30:.1f} GiB" in message
     # a walk bound shrinks the walk buffers: 8.5 MB + 50 x 11 x 5 fits
     assert run_colony(grid, (0, 0), (0, 0), PRESETS["aco"], seed=0, max_steps=10).found
+
+
+@pytest.mark.parametrize("preset", ["aco", "tiaco", "mmas"])
+def test_a_walk_that_arrives_on_its_last_allowed_step_is_kept_whole(preset):
+    # a 1x6 corridor: the only walk has 5 moves (6 cells), exactly max_steps = 5
+    grid = GridMap(np.zeros((1, 6), dtype=bool))
+    r = antpath.plan(grid, (0, 0), (0, 5), algorithm=preset, seed=0, ants=4, iterations=3, max_steps=5)
+    assert r.found and r.path == [(0, c) for c in range(6)] and r.length == 5.0
+    east = [r.pheromone[c, 2] for c in range(5)]
+    assert east == [east[0]] * 5  # every ant walked every edge: one amount on each
+    assert not antpath.plan(grid, (0, 0), (0, 5), algorithm=preset, seed=0, ants=4, iterations=3, max_steps=4).found
+
+
+def test_kernels_load_once_and_say_how_long_it_took(monkeypatch):
+    import time
+
+    from antpath.aco import colony
+
+    monkeypatch.setattr(colony, "_compiled", False)
+    t0 = time.perf_counter()
+    first = colony.ensure_compiled()
+    assert 0 < first <= time.perf_counter() - t0
+    assert colony.ensure_compiled() == 0.0  # once per process
+    assert antpath.plan(antpath.load_map("demo20"), algorithm="aco", seed=0, iterations=2).compile_seconds == 0.0

@@ -60,19 +60,15 @@ def ensure_compiled() -> float:
     if _compiled:
         return 0.0
     t0 = time.perf_counter()
+    # pragma: no mutate start (a warm-up: what it runs changes only when the kernels compile, see docs/mutation.md)
     grid = GridMap(np.zeros((1, 2), dtype=bool))
     preset = ColonyConfig(ants=1, iterations=2, backtrack=True, q0=0.5, local_xi=0.1)
     for alpha in (1.0, 2.0):  # the walk has an alpha == 1 fast path: compile both types alike
         for deposit in ("all", "acs"):
             _run(grid, (0, 0), (0, 1), preset.with_overrides(alpha=alpha, deposit=deposit), 1, {})
+    # pragma: no mutate end
     _compiled = True
     return time.perf_counter() - t0
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    b = a.view()
-    b.setflags(write=False)
-    return b
 
 
 def seed_state(seed: int) -> np.ndarray:
