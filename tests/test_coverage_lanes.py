@@ -66,8 +66,12 @@ def test_every_variant_path_stays_in_its_cell_and_joins_entry_to_exit(seed):
             pts, pieces = sweep_path(lanes, v)
             entry, exit_ = entry_exit(lanes, v)
             assert tuple(pts[0]) == entry and tuple(pts[-1]) == exit_
-            assert (np.abs(np.diff(pts, axis=0)).sum(1) == 1).all()  # 4-connected steps
+            step = np.abs(np.diff(pts, axis=0))
+            assert (step.max(1) == 1).all()  # 8-connected, no repeated point
             assert (d.labels[pts[:, 0], pts[:, 1]] == cell.id).all()
+            diag = np.flatnonzero(step.sum(1) == 2)  # diagonals: both orthogonal cells in the cell
+            a, b = pts[diag], pts[diag + 1]
+            assert (d.labels[a[:, 0], b[:, 1]] == cell.id).all() and (d.labels[b[:, 0], a[:, 1]] == cell.id).all()
             assert pieces[0][1] == 0 and pieces[-1][2] == len(pts) - 1
 
 

@@ -20,7 +20,9 @@ where the first ends, following the boundary cell of every column between them, 
 and the strip beside that wall are cleaned. The other side of that gap is walked by short
 *hooks*: out along the boundary to the middle of the gap and back, at the lane ends that
 border it (and out to the cell's edge beyond the first and last lanes), only where a
-non-reachable cell borders the boundary there.
+non-reachable cell borders the boundary there, and only as far as they pay. The hook next
+to a lane leaves or joins it on a diagonal where the cell allows and no strip cell beside
+the skipped lane end is lost: a half turn instead of two right angles and a reversal.
 
 Variants. A cell is swept in 4 ways: entering at its first or last lane x going down or up
 along it. The entry is the first lane's start, the exit the last lane's end.
@@ -220,10 +222,10 @@ def sweep_path(lanes: CellLanes, variant: Variant) -> tuple[np.ndarray, list[tup
     >>> room = np.ones((3, 3), bool)
     >>> lanes = place_lanes(boustrophedon(room).cells[0], room, 1.0, 2)
     >>> points, pieces = sweep_path(lanes, VARIANTS[0])
-    >>> points.tolist()   # hooks along the top wall, lane, join, lane, hook
-    [[0, 0], [0, 1], [0, 0], [1, 0], [2, 0], [2, 1], [2, 2], [1, 2], [0, 2]]
+    >>> points.tolist()   # a hook along the top wall, back diagonally, lane, join, lane
+    [[0, 0], [0, 1], [1, 0], [2, 0], [2, 1], [2, 2], [1, 2], [0, 2]]
     >>> pieces
-    [('transit', 0, 2), ('lane', 2, 4), ('transit', 4, 6), ('lane', 6, 8)]
+    [('transit', 0, 2), ('lane', 2, 3), ('transit', 3, 5), ('lane', 5, 7)]
     """
     cell = lanes.cell
     cols = lanes.columns[::-1] if variant.reverse else lanes.columns
@@ -236,17 +238,11 @@ def sweep_path(lanes: CellLanes, variant: Variant) -> tuple[np.ndarray, list[tup
     for i, col in enumerate(cols):
         prev_mid = edge_before if i == 0 else _mid(cols[i - 1], col, step, toward_prev=True)
         next_mid = edge_after if i == n - 1 else _mid(col, cols[i + 1], step, toward_prev=False)
-        start_side, end_side = ("top", "bottom") if down else ("bottom", "top")
-        if i == 0:
-            _hook(parts, lanes, start_side, col, prev_mid)
-        _hook(parts, lanes, start_side, col, next_mid)
-        a, b = (cell.top(col), cell.bottom(col)) if down else (cell.bottom(col), cell.top(col))
-        rows = np.arange(a, b + (1 if b >= a else -1), 1 if b >= a else -1)
-        parts.append(("lane", np.column_stack([rows, np.full(len(rows), col)])))
-        _hook(parts, lanes, end_side, col, prev_mid)
-        if i == n - 1:
-            _hook(parts, lanes, end_side, col, next_mid)
-        else:
+        end_side = "bottom" if down else "top"
+        before = [prev_mid, next_mid] if i == 0 else [next_mid]
+        after = [prev_mid, next_mid] if i == n - 1 else [prev_mid]
+        _lane_with_hooks(parts, lanes, col, down, before, after)
+        if i < n - 1:
             parts.append(("transit", _join_lanes(lanes, end_side, col, cols[i + 1])))
         down = not down
     return _join(parts)
@@ -264,8 +260,15 @@ def _mid(a: int, b: int, step: int, toward_prev: bool) -> int:
 
 def _hook(parts: list, lanes: CellLanes, side: str, col: int, to_col: int) -> None:
     """Out along the boundary from ``col`` to ``to_col`` and back, when a wall borders it there."""
+    out = _hook_walk(lanes, side, col, to_col)
+    if out is not None:
+        parts.append(("transit", np.concatenate([out, out[-2::-1]])))
+
+
+def _hook_walk(lanes: CellLanes, side: str, col: int, to_col: int) -> np.ndarray | None:
+    """The boundary walk a hook from lane ``col`` toward ``to_col`` needs (trimmed), or None."""
     if to_col == col or not lanes.hooks:
-        return
+        return None
     cell = lanes.cell
     lo, hi = sorted((col, to_col))
     cols = np.arange(lo, hi + 1)
@@ -275,11 +278,94 @@ def _hook(parts: list, lanes: CellLanes, side: str, col: int, to_col: int) -> No
     inside = (beyond >= 0) & (beyond < lanes.reach.shape[0])
     walled = ~inside | ~lanes.reach[np.clip(beyond, 0, lanes.reach.shape[0] - 1), cols]
     if not walled.any():
-        return
+        return None
     out = boundary_walk(cell, side, col, to_col)
     out = out[:_hook_reach(lanes, col, out) + 1]
-    if len(out) > 1:
-        parts.append(("transit", np.concatenate([out, out[-2::-1]])))
+    return out if len(out) > 1 else None
+
+
+def _diagonal(cell: BCell, start, tip) -> np.ndarray | None:
+    """From lane cell ``start`` diagonally toward ``tip``'s column, then along it to ``tip``:
+    8-connected, inside the cell, no corner cut; None when the cell's shape does not allow it."""
+    (r, c), (tr, tc) = (int(start[0]), int(start[1])), (int(tip[0]), int(tip[1]))
+    dr, dc = (1 if tr > r else -1), (1 if tc > c else -1)
+
+    def inside(row: int, col: int) -> bool:
+        return cell.c0 <= col <= cell.c1 and cell.top(col) <= row <= cell.bottom(col)
+
+    out = [(r, c)]
+    while c != tc:
+        if r == tr or not (inside(r + dr, c + dc) and inside(r + dr, c) and inside(r, c + dc)):
+            return None
+        r, c = r + dr, c + dc
+        out.append((r, c))
+    out.extend((row, c) for row in _between(r, tr))
+    return np.array(out, dtype=np.int64)
+
+
+def _keeps_strip(lanes: CellLanes, skipped: np.ndarray, new: np.ndarray) -> bool:
+    """True when every sweepable, non-reachable cell within r of the ``skipped`` lane cells is
+    within r of the ``new`` path piece (a lane beside a wall must not skip the cells next to it)."""
+    if lanes.sweepable is None:
+        return True
+    reach = math.floor(lanes.radius + 1e-9)
+    h, w = lanes.sweepable.shape
+    r0, r1 = max(0, skipped[:, 0].min() - reach), min(h, skipped[:, 0].max() + reach + 1)
+    c0, c1 = max(0, skipped[:, 1].min() - reach), min(w, skipped[:, 1].max() + reach + 1)
+    # the strip beyond the reachable cells; reachable ones are the neighbouring lanes' and joins'
+    qr, qc = np.nonzero(lanes.sweepable[r0:r1, c0:c1] & ~lanes.reach[r0:r1, c0:c1])
+    q = np.column_stack([qr + r0, qc + c0])
+    r2 = lanes.radius ** 2 + 1e-9
+    near_skipped = (((q[:, None, :] - skipped[None, :, :]) ** 2).sum(-1) <= r2).any(1)
+    near_new = (((q[:, None, :] - new[None, :, :]) ** 2).sum(-1) <= r2).any(1)
+    return bool(near_new[near_skipped].all())
+
+
+def _lane_with_hooks(parts: list, lanes: CellLanes, col: int, down: bool,
+                     before: list[int], after: list[int]) -> None:
+    """A lane and the hooks at its ends: ``before`` toward columns at its start, ``after`` at
+    its end. The hook next to the lane is joined to it by a diagonal where the cell allows
+    (a half turn instead of a reversal and two right angles); the others go out and back."""
+    cell = lanes.cell
+    start_side, end_side = ("top", "bottom") if down else ("bottom", "top")
+    a, b = (cell.top(col), cell.bottom(col)) if down else (cell.bottom(col), cell.top(col))
+    rows = np.arange(a, b + (1 if b >= a else -1), 1 if b >= a else -1)
+    lane = np.column_stack([rows, np.full(len(rows), col)])
+    walks_in = [w for w in (_hook_walk(lanes, start_side, col, t) for t in before) if w is not None]
+    walks_out = [w for w in (_hook_walk(lanes, end_side, col, t) for t in after) if w is not None]
+    for w in walks_in[:-1]:
+        parts.append(("transit", np.concatenate([w, w[-2::-1]])))
+    head = 0
+    if walks_in:
+        w = walks_in[-1]
+        h = min(len(w) - 1, len(lane) - 1)
+        diag = _diagonal(cell, lane[h], w[-1]) if h > 0 else None
+        if diag is not None and not _keeps_strip(lanes, lane[:h], np.concatenate([w, diag])):
+            diag = None
+        if diag is None:
+            parts.append(("transit", np.concatenate([w, w[-2::-1]])))
+        else:
+            parts.append(("transit", np.concatenate([w, diag[::-1][1:]])))
+            head = h
+    tail = len(lane)
+    diag_out = None
+    if walks_out:
+        w = walks_out[0]
+        h = min(len(w) - 1, len(lane) - 1 - head)
+        diag_out = _diagonal(cell, lane[len(lane) - 1 - h], w[-1]) if h > 0 else None
+        if diag_out is not None and not _keeps_strip(lanes, lane[len(lane) - h:], np.concatenate([diag_out, w])):
+            diag_out = None
+        if diag_out is not None:
+            tail = len(lane) - h
+    parts.append(("lane", lane[head:tail]))
+    if walks_out:
+        w = walks_out[0]
+        if diag_out is None:
+            parts.append(("transit", np.concatenate([w, w[-2::-1]])))
+        else:
+            parts.append(("transit", np.concatenate([diag_out[1:], w[::-1][1:]])))
+    for w in walks_out[1:]:
+        parts.append(("transit", np.concatenate([w, w[-2::-1]])))
 
 
 def _hook_reach(lanes: CellLanes, col: int, walk: np.ndarray) -> int:
