@@ -245,9 +245,9 @@ ISSUE_9: dict[str, Case] = {
                                     {"ok.txt": OPEN}, api=_plan_on(start=("1_0", 1))),
     "map-type-hex": Case(["m.map"], InvalidMap, ["m.map line 1", "'hex'", "octile"],
                          {"m.map": "type hex\nheight 1\nwidth 2\nmap\n..\n"}),
-    "connectivity-4-corner-cutting": Case(["ok.txt", "--connectivity", "4", "--corner-cutting"], InvalidParameter,
-                                          ["corner cutting", "connectivity 4"], {"ok.txt": OPEN},
-                                          api=_plan_on(connectivity=4, corner_cutting=True)),
+    # the API warns instead (tests/test_outputs.py): a program may iterate over move rules
+    "connectivity-4-corner-cutting": Case(["ok.txt", "--connectivity", "4", "--corner-cutting"], None,
+                                          ["corner cutting", "connectivity 4"], {"ok.txt": OPEN}),
     "threshold-on-a-text-map": Case(["ok.txt", "--threshold", "0.3"], InvalidParameter, ["--threshold", "image"],
                                     {"ok.txt": OPEN}, api=lambda tmp: antpath.load_map(tmp / "ok.txt", threshold=0.3)),
     "unknown-as-free-on-a-text-map": Case(["ok.txt", "--unknown-as-free"], InvalidParameter,

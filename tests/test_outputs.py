@@ -387,3 +387,10 @@ def test_a_robot_radius_under_one_cell_says_it_grows_nothing(capsys):
     assert code == 0 and out
     assert err.splitlines() == ["antpath: warning: a robot radius of 0.4 cells (under one cell) grows no obstacle: "
                                 "cells are blocked whole; give at least 1 cell (or a finer --resolution)"]
+
+
+def test_corner_cutting_under_connectivity_4_is_refused_by_the_command_and_a_warning_in_python():
+    grid = GridMap(np.zeros((3, 3), dtype=bool))
+    with pytest.warns(AntpathWarning, match="connectivity 4 has none"):
+        r = antpath.plan(grid, connectivity=4, corner_cutting=True)
+    assert r.length == 4  # straight moves only, as connectivity 4 says

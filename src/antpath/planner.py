@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import secrets
 import time
+import warnings
 from collections.abc import Callable
 from typing import Any
 
@@ -23,7 +24,7 @@ from scipy import ndimage
 from . import exact
 from .aco.config import ColonyConfig
 from .aco.presets import PRESETS
-from .errors import GoalOccupied, InvalidParameter, NoPath, StartOccupied
+from .errors import AntpathWarning, GoalOccupied, InvalidParameter, NoPath, StartOccupied
 from .grid import Cell, GridMap, as_grid
 from .result import PlanResult
 
@@ -132,12 +133,15 @@ def _map_and_endpoints(grid: Any, start: Any, goal: Any, robot_radius: Any, robo
     return (grid, *_endpoints(original, grid, start, goal))
 
 
+CORNER_CUTTING_WITHOUT_DIAGONALS = ("corner cutting concerns diagonal moves, and connectivity 4 has none; "
+                                    "drop --corner-cutting (corner_cutting=) or use connectivity 8")
+
+
 def _rule(connectivity: Any, corner_cutting: Any) -> dict[str, Any]:
     if connectivity not in (4, 8) or isinstance(connectivity, bool):
         raise InvalidParameter(f"connectivity must be 4 or 8, got {connectivity!r}")
-    if connectivity == 4 and corner_cutting:
-        raise InvalidParameter("corner cutting concerns diagonal moves, and connectivity 4 has none; "
-                               "drop --corner-cutting (corner_cutting=) or use connectivity 8")
+    if connectivity == 4 and corner_cutting:  # the command refuses it; a program iterating over rules is told
+        warnings.warn(CORNER_CUTTING_WITHOUT_DIAGONALS, AntpathWarning, stacklevel=3)
     return dict(connectivity=int(connectivity), corner_cutting=bool(corner_cutting))
 
 

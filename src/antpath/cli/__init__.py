@@ -48,7 +48,7 @@ from ..errors import (
 from ..grid import Cell, GridMap
 from ..io import load_map, map_inputs
 from ..outputs import check_output, same_file
-from ..planner import EXACT_PLANNERS, algorithm_names, colony_presets, plan
+from ..planner import CORNER_CUTTING_WITHOUT_DIAGONALS, EXACT_PLANNERS, algorithm_names, colony_presets, plan
 from ..result import PlanResult
 from . import cover, generate
 from .bench import add_bench_parser
@@ -319,6 +319,8 @@ def _draw(args: argparse.Namespace, original: GridMap, results: list[PlanResult]
 
 
 def run_plan(args: argparse.Namespace) -> int:
+    if args.connectivity == 4 and args.corner_cutting:  # both typed: a mistake, not a rule to iterate over
+        raise InvalidParameter(CORNER_CUTTING_WITHOUT_DIAGONALS)
     start = parse_cell(args.start, "--start")
     goal = parse_cell(args.goal, "--goal")
     if args.plot is not None:
