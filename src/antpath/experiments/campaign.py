@@ -481,8 +481,10 @@ def _serial(specs: Sequence[RunSpec], row_fn: RowFn) -> Iterator[dict]:
         yield execute(spec, row_fn)
 
 
-def _close_inherited_locks() -> None:
+def close_inherited_locks() -> None:
     """In a forked worker: close the folder locks' descriptors (the campaign holds them, not its workers).
+
+    Give it as ``initializer=`` to any process pool started while a folder is held.
 
     Otherwise a worker still dying after its campaign was killed would keep the folder
     locked for a moment, and ``--resume`` right after the kill would be refused.
@@ -494,7 +496,7 @@ def _close_inherited_locks() -> None:
 
 
 def _processes(specs: Sequence[RunSpec], row_fn: RowFn, jobs: int) -> Iterator[dict]:
-    with ProcessPoolExecutor(max_workers=jobs, initializer=_close_inherited_locks) as pool:
+    with ProcessPoolExecutor(max_workers=jobs, initializer=close_inherited_locks) as pool:
         pending = {pool.submit(execute, spec, row_fn) for spec in specs}
         try:
             while pending:

@@ -53,6 +53,7 @@ from .campaign import (
     Progress,
     RowWriter,
     RunSpec,
+    close_inherited_locks,
     execute,
     hold_folder,
     load_cached,
@@ -401,7 +402,8 @@ class TrialRunner:
     """Runs one trial's specs in this process or on a pool kept for the whole study."""
 
     def __init__(self, jobs: int = 1) -> None:
-        self.pool = ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
+        # forked workers close the folder lock they inherit (the study holds it, not they)
+        self.pool = ProcessPoolExecutor(max_workers=jobs, initializer=close_inherited_locks) if jobs > 1 else None
 
     def __call__(self, specs: Sequence[RunSpec]) -> list[dict[str, Any]]:
         if self.pool is None:
