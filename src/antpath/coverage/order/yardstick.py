@@ -148,7 +148,7 @@ def solve_yardstick(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT
     Examples
     --------
     >>> from antpath.coverage.order.generate import random_instance
-    >>> r = solve_yardstick(random_instance(seed=3, n_clusters=15), solution_limit=200)
+    >>> r = solve_yardstick(random_instance(seed=3, n_clusters=18), solution_limit=200, time_limit_s=1.0)
     >>> r.method in ("yardstick-ortools", "yardstick-nn2opt"), r.optimal
     (True, False)
     """
