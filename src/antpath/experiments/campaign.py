@@ -486,6 +486,11 @@ def close_inherited_locks() -> None:
 
     Give it as ``initializer=`` to any process pool started while a folder is held.
 
+    >>> from concurrent.futures import ProcessPoolExecutor
+    >>> with ProcessPoolExecutor(max_workers=1, initializer=close_inherited_locks) as pool:
+    ...     pool.submit(abs, -3).result()
+    3
+
     Otherwise a worker still dying after its campaign was killed would keep the folder
     locked for a moment, and ``--resume`` right after the kill would be refused.
     """
