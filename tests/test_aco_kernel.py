@@ -245,3 +245,57 @@ def test_mmas_deposit_equals_its_reference(seed):
     assert max(abs(got[e] - expected[e]) for e in expected) < 1e-12
     tau_max = 10.0 / (0.1 * lengths[k_best])
     assert tau.max() <= tau_max and tau.min() > 1e-6  # bounded, and the floor lifted to tau_min
+
+
+@pytest.mark.parametrize("weights", ["ties", "zeros"])
+@pytest.mark.parametrize("q0", [0.0, 0.5])
+def test_kernel_and_reference_agree_on_ties_and_underflowed_weights(weights, q0):
+    # every weight equal (the best move is the first of the ties) or 0 (the choice falls back to
+    # uniform); walks start mid-map so cell 0 can be a target like any other
+    grid = random_grid(3, size=6, density=0.1)
+    moves = grid.neighbours().cells
+    tau = np.ones((grid.n_cells, 8))
+    eta_beta = np.ones((grid.n_cells, 8)) if weights == "ties" else np.zeros((grid.n_cells, 8))
+    start = grid.index((2, 2))
+    assert not grid.blocked[2, 2] and not grid.blocked[0, 0]
+    ants, max_steps = 12, 40
+    buffers = walk_buffers(ants, max_steps, grid.n_cells)
+    state = seed_state(5)
+    twin = reference.XorShift64Star(int(state[0]))
+    walk(moves, tau, eta_beta, 1.0, start, 0, ants, max_steps, state, buffers, q0=q0)
+    for k in range(ants):
+        if q0 == 0.0:  # the reference's defaults: q0 0, no local update, no backtracking
+            cells, taken, status = reference.ant_walk(moves.tolist(), tau.tolist(), eta_beta.tolist(), 1.0, start, 0,
+                                                      max_steps, twin)
+        else:
+            cells, taken, status = reference.ant_walk(moves.tolist(), tau.tolist(), eta_beta.tolist(), 1.0, start, 0,
+                                                      max_steps, twin, q0=q0)
+        n = int(buffers["path_len"][k])
+        assert buffers["path_cells"][k, :n].tolist() == cells
+        assert STATUS[int(buffers["status"][k])] == status
+    assert any(buffers["path_cells"][k, : buffers["path_len"][k]][-1] == 0 for k in range(ants)), "some ant reaches cell 0"
+
+
+def test_transition_probabilities_with_q0_and_without_weight():
+    assert reference.transition_probabilities({0: 1.0, 2: 3.0}) == {0: 0.25, 2: 0.75}
+    mixed = reference.transition_probabilities({0: 1.0, 2: 3.0}, q0=0.5)
+    assert mixed == pytest.approx({0: 0.5 * 0.25, 2: 0.5 * 0.75 + 0.5})
+    # ties: the best move is the first in move order; no weight at all: uniform
+    assert reference.transition_probabilities({1: 2.0, 5: 2.0}, q0=0.9) == pytest.approx({1: 0.05 + 0.9, 5: 0.05})
+    assert reference.transition_probabilities({3: 0.0, 4: 0.0, 6: 0.0, 7: 0.0}) == {3: 0.25, 4: 0.25, 6: 0.25, 7: 0.25}
+    assert sum(reference.transition_probabilities({3: 0.0, 4: 0.0}, q0=0.3).values()) == pytest.approx(1.0)
+
+
+def test_reference_updates_at_their_defaults_and_edges():
+    assert reference.adaptive_rho(30, 0.6, 20, 60, 80) == pytest.approx(0.6**30)  # the printed stage 2
+    tau = {(0, 2): 0.5, (1, 2): 0.5, (2, 2): 1e-7}
+    # no arrived walk: evaporation and the floor (1e-6 by default) only
+    assert reference.high_quality_update(tau, [], [], 0.4, 10.0, 0.7, True) == pytest.approx(
+        {(0, 2): 0.3, (1, 2): 0.3, (2, 2): 1e-6})
+    one = reference.high_quality_update(tau, [([0, 1], [2])], [1.0], 0.4, 10.0, 0.7, False)
+    assert one == pytest.approx({(0, 2): 0.3 + 0.4 * 10.0, (1, 2): 0.3, (2, 2): 1e-6})
+    # MMAS with a one-move best walk: p_best ** (1 / 1)
+    bounded = reference.mmas_update(tau, [([0, 1], [2])], [1.0], 0.1, 10.0, 1.0, 1, 0.5, 1e-6)
+    tau_max = 10.0 / (0.1 * 1.0)
+    tau_min = tau_max * (1 - 0.5) / (3 * 0.5)
+    assert bounded == pytest.approx({(0, 2): tau_min, (1, 2): tau_min, (2, 2): tau_min})  # 10.45 lifted to tau_min

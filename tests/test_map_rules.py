@@ -1,0 +1,81 @@
+"""The map's and the metrics' rules, each against what it promises: exact lengths, named violations, cells."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import antpath
+from antpath.grid import GridMap
+from antpath.metrics import octile, path_length, validate_path
+
+OPEN = GridMap(np.zeros((7, 9), dtype=bool))
+
+
+@pytest.mark.parametrize("a, b", [((0, 0), (6, 8)), ((6, 8), (0, 0)), ((2, 7), (5, 1)), ((0, 3), (6, 4)),
+                                  ((3, 3), (3, 3)), ((1, 0), (1, 8)), ((6, 2), (0, 5))])
+def test_octile_is_the_exact_length_on_an_open_grid(a, b):
+    assert octile(a, b) == pytest.approx(antpath.plan(OPEN, a, b, algorithm="dijkstra").length, abs=1e-12)
+
+
+def test_path_length_counts_straight_and_diagonal_steps():
+    assert path_length([(0, 0)]) == 0.0 and path_length([]) == 0.0
+    assert path_length([(0, 0), (0, 1), (1, 2), (2, 2), (3, 1)]) == 2 + 2 * math.sqrt(2)
+    with pytest.raises(antpath.InvalidParameter, match=r"cells \(0, 0\) and \(0, 2\) are not neighbours"):
+        path_length([(0, 0), (0, 2)])
+    with pytest.raises(antpath.InvalidParameter, match="not neighbours"):
+        path_length([(0, 0), (0, 0)])
+
+
+WALLED = GridMap(np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], dtype=bool))
+
+
+@pytest.mark.parametrize("path, kwargs, message", [
+    ([], {}, "the path is empty"),
+    ([(0, 1), (0, 2)], {}, "the path starts at (0, 1), not at the start (0, 0)"),
+    ([(0, 0), (0, 1)], {}, "the path ends at (0, 1), not at the goal (0, 2)"),
+    ([(0, 0), (-1, 1), (0, 2)], {}, "step 1: cell (-1, 1) is outside the map"),
+    ([(0, 0), (0, 3), (0, 2)], {}, "step 1: cell (0, 3) is outside the map"),
+    ([(0, 0), (1, 1), (0, 2)], {}, "step 1: cell (1, 1) is blocked"),
+    ([(0, 0), (2, 0), (1, 0), (0, 1), (0, 2)], {}, "step 1: jump from (0, 0) to (2, 0)"),
+    ([(0, 0), (1, 0), (0, 1), (0, 2)], {}, "step 2: the diagonal from (1, 0) to (0, 1) cuts a blocked corner"),
+    ([(0, 0), (1, 0), (0, 1), (0, 2)], {"corner_cutting": True}, None),
+    ([(0, 0), (1, 0), (0, 1), (0, 2)], {"corner_cutting": True, "connectivity": 4},
+     "step 2: diagonal move from (1, 0) to (0, 1) under 4-connectivity"),
+    ([(0, 0), (0, 1), (0, 2)], {"claimed_length": 2.0}, None),
+    ([(0, 0), (0, 1), (0, 2)], {"claimed_length": 2.5}, "claimed length 2.5 but the path measures 2.0"),
+    ([(0, 0), (0, 1), (0, 2)], {"claimed_length": 2.0 + 1e-12}, None),  # within rounding
+])
+def test_validate_path_names_the_first_violation(path, kwargs, message):
+    assert validate_path(WALLED, path, (0, 0), (0, 2), **kwargs) == message
+
+
+def test_a_diagonal_past_a_corner_on_the_other_side_is_refused_too():
+    # (1, 2) -> (2, 1) passes (1, 1) blocked and (2, 2) free: still a cut corner
+    assert validate_path(WALLED, [(1, 2), (2, 1)], (1, 2), (2, 1)) == \
+        "step 1: the diagonal from (1, 2) to (2, 1) cuts a blocked corner"
+    open3 = GridMap(np.zeros((3, 3), dtype=bool))
+    assert validate_path(open3, [(0, 0), (1, 1), (2, 2)], (0, 0), (2, 2)) is None
+
+
+def test_cells_inside_and_outside_the_map():
+    g = GridMap(np.array([[0, 1, 0], [0, 0, 0]], dtype=bool))
+    assert [g.contains(c) for c in ((0, 0), (1, 2), (2, 0), (0, 3), (-1, 0), (0, -1))] == [True, True] + [False] * 4
+    assert [g.is_free(c) for c in ((0, 0), (0, 1), (1, 2), (2, 0), (0, 3), (-1, 1))] == [True, False, True] + [False] * 3
+    assert g.index((1, 2)) == 5 and g.cell(5) == (1, 2) and g.corners == ((0, 0), (1, 2))
+
+
+@pytest.mark.parametrize("start, goal, error, message", [
+    ((2, 0), (0, 0), antpath.OutsideMap, "start 2,0 is outside the 2x3 map (rows 0-1, cols 0-2)"),
+    ((0, 0), (0, 3), antpath.OutsideMap, "goal 0,3 is outside the 2x3 map (rows 0-1, cols 0-2)"),
+    ((0, 1), (0, 0), antpath.StartOccupied, "start 0,1 is inside an obstacle"),
+    ((0, 0), (0, 1), antpath.GoalOccupied, "goal 0,1 is inside an obstacle"),
+])
+def test_endpoints_outside_or_blocked_are_named(start, goal, error, message):
+    g = GridMap(np.array([[0, 1, 0], [0, 0, 0]], dtype=bool))
+    with pytest.raises(error) as err:
+        g.check_endpoints(start, goal)
+    assert str(err.value).startswith(message)
+    g.check_endpoints((0, 0), (1, 2))  # both free: no error
