@@ -394,3 +394,23 @@ def test_corner_cutting_under_connectivity_4_is_refused_by_the_command_and_a_war
     with pytest.warns(AntpathWarning, match="connectivity 4 has none"):
         r = antpath.plan(grid, connectivity=4, corner_cutting=True)
     assert r.length == 4  # straight moves only, as connectivity 4 says
+
+
+def test_options_that_change_nothing_say_so(capsys, tmp_path):
+    code, _, err = run(capsys, "plan", "demo20", "--algorithm", "astar", "--seed", "3")
+    assert code == 0 and err.splitlines() == [
+        "antpath: warning: --seed has no effect: astar is exact and draws nothing at random"]
+    scen = tmp_path / "t.map.scen"
+    (tmp_path / "t.map").write_text("type octile\nheight 3\nwidth 3\nmap\n...\n...\n...\n")
+    scen.write_text("version 1\n0\tt.map\t3\t3\t0\t0\t2\t2\t2.82842712\n")
+    code, _, err = run(capsys, "bench", scen, "--algorithms", "astar", "--budget-seconds", "1", "--seeds", "1",
+                       "--out", tmp_path / "b")
+    assert code == 0, err
+    assert "antpath: warning: --budget-seconds has no effect: it concerns colonies" in err
+
+
+def test_bench_specs_refuse_a_nan_budget():
+    from antpath.experiments.bench.runs import bench_specs
+
+    with pytest.raises(InvalidParameter, match="positive number of seconds, got nan"):
+        bench_specs([], [], [0], budget_seconds=float("nan"))

@@ -268,6 +268,9 @@ def _plan_all(args: argparse.Namespace, grid: GridMap, start: Cell, goal: Cell, 
     colony_params = dict(colony_parameters(args))
     common = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting,
                   robot_radius=args.robot_radius, robot_radius_m=args.robot_radius_m)
+    if args.seed is not None and args.algorithm in EXACT_PLANNERS:
+        warnings.warn(f"--seed has no effect: {args.algorithm} is exact and draws nothing at random",
+                      AntpathWarning, stacklevel=2)
     if args.no_optimum:
         if args.algorithm in EXACT_PLANNERS:
             raise InvalidParameter(f"--no-optimum concerns colonies; {args.algorithm} is exact, "

@@ -18,16 +18,18 @@ import argparse
 import math
 import shlex
 import sys
+import warnings
 from pathlib import Path
 from typing import Any
 
-from ..errors import EXIT_FOUND, InvalidParameter
+from ..errors import EXIT_FOUND, AntpathWarning, InvalidParameter
 from ..experiments.bench import bench_row, bench_specs, collect, disagreements, format_report, summarize, variants
 from ..experiments.bench.report import summary_table
 from ..experiments.bench.runs import REMEDIES
 from ..experiments.bench.scenarios import parse_buckets
 from ..experiments.campaign import check_seeds, hold_folder, read_rows, run_campaign
 from ..outputs import check_output, check_output_folder
+from ..planner import colony_presets
 from .colony_options import add_colony_arguments, colony_parameters
 
 DEFAULT_ALGORITHMS = "astar,aco,tiaco,tiaco-printed,tiaco-step,acs,mmas"
@@ -140,6 +142,11 @@ def _run_bench(args: argparse.Namespace, out: Path) -> int:
                               max_scenarios=args.max_scenarios, max_cells=args.max_cells)
     for note in notes:
         print(f"antpath bench: {note}", file=sys.stderr)
+    if not any(v.algorithm in colony_presets() for v in bench_variants):
+        for option, value in (("--budget-seconds", args.budget_seconds), ("--remedy", args.remedy)):
+            if value is not None:
+                warnings.warn(f"{option} has no effect: it concerns colonies and --algorithms names only exact "
+                              "planners", AntpathWarning, stacklevel=2)
     if not problems:
         raise InvalidParameter("no scenario left to run (check --buckets, --max-cells and the paths)")
     specs = bench_specs(problems, bench_variants, range(args.seeds), args.budget_seconds)

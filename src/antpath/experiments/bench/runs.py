@@ -149,8 +149,9 @@ def bench_specs(
     Every spec carries the same tag names (empty where they do not apply), because
     every row of a campaign CSV must have the columns of the first.
     """
-    if budget_seconds is not None and budget_seconds <= 0:
-        raise InvalidParameter(f"--budget-seconds must be > 0, got {budget_seconds}")
+    if budget_seconds is not None and not (math.isfinite(budget_seconds) and budget_seconds > 0):
+        # nan <= 0 is False: a NaN budget used to pass here and fail after rows were written
+        raise InvalidParameter(f"--budget-seconds must be a positive number of seconds, got {budget_seconds:g}")
     colonies = colony_presets()
     specs = []
     for p in problems:
