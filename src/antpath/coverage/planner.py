@@ -72,18 +72,14 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     grid : GridMap
     start : (row, col), optional
         The dock; default: see :func:`antpath.coverage.space.configuration_space`.
-    robot_radius_m, robot_radius : float
-        Robot radius in metres or cells (default 0.15 m; 1 cell on a map of resolution 1).
-    tool_width_m, tool_width : float
-        Cleaning width (default twice the radius).
+    robot_radius_m, robot_radius, tool_width_m, tool_width : float
+        Radius in metres or cells (default 0.15 m; 1 cell at resolution 1), width (2 r).
     keepout : mask, path or GridMap, optional
         Forbidden cells (Nav2 keepout mask or any map of the same shape).
     rooms : "auto", "none", labels path or int array
         See :func:`antpath.coverage.rooms.segment_rooms`.
     sweep_angle : "auto", 0 or 90
-        Lane direction per room (0 = along x, 90 = along y); ``auto`` picks per room the one
-        whose cells, each swept one way, take less time (length / speed + rotation / turn
-        speed of lanes, joins and hooks).
+        Lanes along x (0) or y (90); ``auto``: per room, the one quicker to sweep.
     edges : bool
         Perimeter pass around each room first.
     order : "aco", "nn2opt", "yardstick" or "best"
@@ -92,16 +88,15 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     lane_overlap : float
         Fraction of the tool's swath shared by neighbouring lanes (default 0.1).
     speed_mps, turn_speed_radps : float
-        For the execution time.
+        Speeds of the execution time.
     max_room_m2 : float or None
         Rooms above this area are cleaned zone by zone (default 60 m^2; None: never).
     hooks : bool
-        Walk the strips along walls across the lanes that the joins leave (default). False
-        halves the rotation and execution time on furnished plans but misses about 2 % of
-        the sweepable cells (docs/coverage.md).
+        Walk the wall strips the joins leave (default); False: about half the turning and
+        about 2 % less coverage (docs/coverage.md).
     yardstick : bool
-        Also solve every instance with the yardstick for ``yardstick_cost`` (its time is
-        reported as ``stage_seconds["yardstick"]``, outside ``seconds``).
+        Solve every instance with the yardstick too (``yardstick_cost``; its time is
+        ``stage_seconds["yardstick"]``, outside ``seconds``).
     **order_parameters
         Passed to the ordering solver (colony size, iterations, ...).
 
@@ -114,7 +109,6 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     InvalidParameter
         For an unknown order or sweep angle, or non-positive speeds.
     StartNotReachable, NothingAdmissible, KeepoutMismatch, RoomLabelsMismatch, OutsideMap
-        For a bad start, radius, keepout mask or labels image.
 
     Examples
     --------
@@ -124,8 +118,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     >>> r.start, r.counts["rooms"], r.coverage
     ((5, 5), 1, 1.0)
     """
-    angles = _check(order, sweep_angle, speed_mps, turn_speed_radps)
-    warm = ensure_compiled()
+    angles, warm = _check(order, sweep_angle, speed_mps, turn_speed_radps), ensure_compiled()
     clock = _Clock()
     t_start = time.perf_counter()
     with clock("space"):
@@ -135,34 +128,36 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
         labels = segment_rooms(space, rooms, max_room_m2=max_room_m2)
     spacing = lane_spacing(space.radius, space.tool_width, lane_overlap)
     sweeps, cell_labels = _sweeps(space, labels, angles, spacing, speed_mps, turn_speed_radps, clock, edges, hooks)
-    with clock("cost_matrix"):
-        full = MaskGraph(space.reachable)
-    plan = _Plan(space, full, sweeps, order, seed, yardstick, edges, order_parameters, clock)
+    plan = _Plan(space, sweeps, order, seed, yardstick, edges, order_parameters, clock)
     plan.run()
     with clock("evaluation"):
         path = plan.builder.path()
         m = evaluate(path, radius=space.radius, sweepable=space.sweepable, free=space.free,
                      resolution=grid.resolution, speed_mps=speed_mps, turn_speed_radps=turn_speed_radps)
     total = time.perf_counter() - t_start - plan.yardstick_seconds - plan.compile_seconds
-    segments = plan.builder.segments
+    options = dict(lane_spacing_cells=spacing, lane_overlap=lane_overlap,
+                   rooms=rooms if isinstance(rooms, str) else "labels", sweep_angle=sweep_angle, edges=edges,
+                   order=order, speed_mps=speed_mps, turn_speed_radps=turn_speed_radps, keepout=keepout is not None,
+                   yardstick=yardstick, max_room_m2=max_room_m2, hooks=hooks, **order_parameters)
+    return _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clock, seed)
+
+
+def _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clock, seed) -> CoverResult:
+    """The CoverResult of a finished plan (every figure, count, parameter and mask)."""
+    path, segments, sweeps = plan.builder.path(), plan.builder.segments, plan.sweeps
     transit = sum(path_length_cells(path[s.start:s.end + 1]) for s in segments if s.kind == "transit")
-    stage = dict(clock.seconds)
-    stage["yardstick"] = plan.yardstick_seconds
+    stage = dict(clock.seconds, yardstick=plan.yardstick_seconds)
     counts = dict(m.counts, reachable=int(space.reachable.sum()), rooms=len(sweeps),
                   cells=sum(len(s.lanes) for s in sweeps), lanes=sum(s.n_lanes for s in sweeps),
                   nodes=plan.nodes, points=len(path))
     params = dict(robot_radius_cells=space.radius, robot_radius_m=space.radius * grid.resolution,
                   tool_width_cells=space.tool_width, tool_width_m=space.tool_width * grid.resolution,
-                  lane_spacing_cells=spacing, lane_overlap=lane_overlap, rooms=rooms if isinstance(rooms, str) else "labels",
-                  sweep_angle=sweep_angle, room_angles=[s.angle for s in sweeps], edges=edges, order=order,
-                  speed_mps=speed_mps, turn_speed_radps=turn_speed_radps, keepout=keepout is not None,
-                  start_is_default=space.start_is_default, yardstick=yardstick, max_room_m2=max_room_m2, hooks=hooks,
-                  **order_parameters)
+                  room_angles=[s.angle for s in sweeps], start_is_default=space.start_is_default, **options)
     return CoverResult(
         path=path, segments=segments, coverage=m.coverage, coverage_free=m.coverage_free, overlap=m.overlap,
         length_m=m.length_m, rotations_30=m.rotations_30, total_rotation_rad=m.total_rotation_rad,
         execution_s=m.execution_s, transit_m=transit * grid.resolution, order=plan.method_name,
-        order_cost=plan.order_cost, yardstick_cost=plan.yardstick_cost if yardstick else None,
+        order_cost=plan.order_cost, yardstick_cost=plan.yardstick_cost if options["yardstick"] else None,
         yardstick_method=plan.yardstick_method, seconds=total, compile_seconds=plan.compile_seconds + warm,
         stage_seconds=stage, seed=seed, start=space.start, resolution=grid.resolution, origin=grid.origin,
         map_name=grid.name, parameters=params, counts=counts, history=plan.history, free=space.free,
@@ -397,8 +392,10 @@ def _nearest_neighbour(instance: GTSPInstance, method: str, seed, t0: float) -> 
 class _Plan:
     """Rooms one at a time: instance, ordering, then the room's part of the path."""
 
-    def __init__(self, space, full, sweeps, order, seed, yardstick, edges, params, clock) -> None:
-        self.space, self.full, self.sweeps = space, full, sweeps
+    def __init__(self, space, sweeps, order, seed, yardstick, edges, params, clock) -> None:
+        with clock("cost_matrix"):
+            self.full = MaskGraph(space.reachable)
+        self.space, self.sweeps = space, sweeps
         self.order, self.seed, self.use_yardstick, self.edges = order, seed, yardstick, edges
         self.params, self.clock = params, clock
         self.builder = PathBuilder()
