@@ -158,7 +158,7 @@ def _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clo
         length_m=m.length_m, rotations_30=m.rotations_30, total_rotation_rad=m.total_rotation_rad,
         execution_s=m.execution_s, transit_m=transit * grid.resolution, order=plan.method_name,
         order_cost=plan.order_cost, yardstick_cost=plan.yardstick_cost if options["yardstick"] else None,
-        yardstick_method=plan.yardstick_method, seconds=total, compile_seconds=plan.compile_seconds + warm,
+        yardstick_method="+".join(sorted(plan.yardstick_methods)), seconds=total, compile_seconds=plan.compile_seconds + warm,
         stage_seconds=stage, seed=seed, start=space.start, resolution=grid.resolution, origin=grid.origin,
         map_name=grid.name, parameters=params, counts=counts, history=plan.history, free=space.free,
         reachable=space.reachable, sweepable=space.sweepable, covered=m.covered, passes=m.passes,
@@ -403,7 +403,7 @@ class _Plan:
         self.yardstick_cost = 0.0
         self.yardstick_seconds = 0.0
         self.compile_seconds = 0.0
-        self.yardstick_method = ""
+        self.yardstick_methods: set[str] = set()
         self.method_name = order
         self.history: list[dict] | None = None
         self.nodes = 0
@@ -475,9 +475,8 @@ class _Plan:
             self.yardstick_seconds += time.perf_counter() - t0
         if ys:
             self.yardstick_cost += ys[0].cost
-            self.yardstick_method = ys[0].method
+            self.yardstick_methods.add(ys[0].method)
         self.order_cost += chosen.cost
-        self.method_name = chosen.method if self.order != "best" else "best"
         if chosen.history:
             self.history = (self.history or []) + list(chosen.history)
         return chosen
