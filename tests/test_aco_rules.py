@@ -405,3 +405,32 @@ def test_kernels_load_once_and_say_how_long_it_took(monkeypatch):
     assert 0 < first <= time.perf_counter() - t0
     assert colony.ensure_compiled() == 0.0  # once per process
     assert antpath.plan(antpath.load_map("demo20"), algorithm="aco", seed=0, iterations=2).compile_seconds == 0.0
+
+
+@pytest.mark.parametrize("preset", ["aco", "tiaco", "acs"])  # mmas: its own tau_min bounds it (below)
+def test_no_edge_ends_an_iteration_below_the_floor(preset):
+    # a floor above what evaporation (aco, tiaco) or the automatic tau_0 (acs: Q / (n_free L) = 2.7e-4) gives
+    grid = GridMap(np.zeros((30, 30), dtype=bool))
+    floor = 1.0 if preset in ("aco", "tiaco") else 1e-2
+    r, snapshots, _ = watch(grid, None, None, preset, seed=0, ants=3, iterations=8, tau_floor=floor)
+    for tau in snapshots[1:]:
+        assert np.isfinite(tau).all() and tau.min() >= floor
+    assert (snapshots[-1] == floor).any()  # the floor is reached, not only respected
+
+
+def test_mmas_evaporates_before_any_ant_arrives_and_bounds_a_one_move_walk():
+    # iteration 1: the one ant deadlocks in the stub; an untouched edge keeps 0.9 tau_0
+    r, snapshots, _ = watch(stub_corridor(), (1, 0), (1, 6), "mmas", seed=12, ants=1, beta=0.0, iterations=3)
+    assert r.history["arrived"][0] == 0
+    tau0 = 10.0 / (0.1 * 6.0)  # Q / (rho * octile distance)
+    assert snapshots[1][0, 0] == pytest.approx(0.9 * tau0, rel=1e-12)
+    # a one-move map: tau_max = Q / (rho L) = 100, tau_min = tau_max (1 - p) / (3 p) with p = p_best ** (1 / 1)
+    pair = antpath.plan(GridMap(np.zeros((1, 2), dtype=bool)), algorithm="mmas", seed=0, ants=2, iterations=15,
+                        p_best=0.5)
+    assert pair.pheromone[0, 0] == pytest.approx(100.0 * 0.5 / 1.5, rel=1e-12)  # evaporated down to tau_min
+
+
+def test_a_fresh_schedule_asked_late_without_a_trigger_gives_rho0():
+    from antpath.aco.rules import AdaptiveEvaporation
+
+    assert AdaptiveEvaporation(0.6, 2, 4, 6, 3, 3).rho(5, stagnant=0, worse=False) == 0.6

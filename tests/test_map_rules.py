@@ -79,3 +79,50 @@ def test_endpoints_outside_or_blocked_are_named(start, goal, error, message):
         g.check_endpoints(start, goal)
     assert str(err.value).startswith(message)
     g.check_endpoints((0, 0), (1, 2))  # both free: no error
+
+
+def test_path_length_refuses_a_knight_move():
+    with pytest.raises(antpath.InvalidParameter, match="not neighbours"):
+        path_length([(0, 0), (1, 2)])
+
+
+@pytest.mark.parametrize("blocked, message", [
+    (np.zeros((0, 3)), "the map has no cells"),
+    (np.array([[0, 2]]), "map cells must be 0 (free) or 1 (blocked)"),
+    (np.array([["a", "b"]]), "map cells must be 0 (free) or 1 (blocked), got <U1 values"),
+    ([[0, 1], [0]], "a grid map needs a 2-D array of 0/1 cells"),
+])
+def test_a_bad_array_is_refused_with_its_reason(blocked, message):
+    with pytest.raises(antpath.InvalidMap) as err:
+        GridMap(blocked)
+    assert str(err.value).startswith(message)
+
+
+def test_grid_fields_are_normalised_and_the_caller_array_is_copied():
+    cells = np.zeros((2, 3), dtype=bool)
+    g = GridMap(cells, origin=(1, 2.5))
+    cells[0, 0] = True  # the caller's array stays writable and the map does not change
+    assert not g.blocked[0, 0] and not g.blocked.flags.writeable
+    assert g.origin == (1.0, 2.5) and all(type(v) is float for v in g.origin)
+    assert g.resolution == 1.0 and g.resolution_declared is False
+    declared = GridMap(cells, resolution=np.float32(0.25), name="m")
+    assert declared.resolution == 0.25 and type(declared.resolution) is float and declared.resolution_declared
+    for bad in (True, "0.5"):
+        with pytest.raises(antpath.InvalidParameter, match=f"resolution must be a number, got {bad!r}"):
+            GridMap(cells, resolution=bad)
+    with pytest.raises(antpath.InvalidParameter, match="robot radius must be a number, got 'x'"):
+        g.inflate("x")
+    with pytest.raises(antpath.InvalidParameter, match="give the robot radius either in cells"):
+        g.inflate(1, robot_radius_m=1)
+
+
+def test_inflated_and_cached_maps_keep_their_name_and_stay_read_only():
+    g = GridMap(np.pad([[1]], 2).astype(bool), name="pad", resolution=0.5)
+    grown = g.inflate(1)
+    assert grown.name == "pad" and grown.resolution == 0.5 and grown is g.inflate(1)
+    clearance = g.clearance()
+    assert not clearance.flags.writeable and clearance is g.clearance()
+    assert clearance[2, 2] == 0.0 and clearance[0, 2] == pytest.approx(1.0)  # 2 cells x 0.5 m
+    table = g.neighbours()
+    assert table.cells.dtype == np.int32 and table.cells.shape == (25, 8) and table.step_cost.shape == (25, 8)
+    assert table is g.neighbours() and table is not g.neighbours(4)
