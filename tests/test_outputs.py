@@ -133,7 +133,7 @@ def test_bad_campaign_input_is_one_line_exit_2(capsys, tmp_path, holder, name):
 
 def test_every_campaign_case_is_a_row_of_docs_errors_md():
     text = DOCS.read_text()
-    missing = [name for name in [*CAMPAIGN_CASES, "stdout-full"] if f"`{name}`" not in text]
+    missing = [name for name in [*CAMPAIGN_CASES, "stdout-full", "campaign-disk-full"] if f"`{name}`" not in text]
     assert not missing, f"add these rows to docs/errors.md: {missing}"
 
 
@@ -414,3 +414,17 @@ def test_bench_specs_refuse_a_nan_budget():
 
     with pytest.raises(InvalidParameter, match="positive number of seconds, got nan"):
         bench_specs([], [], [0], budget_seconds=float("nan"))
+
+
+def test_a_full_disk_during_a_campaign_is_one_line_naming_the_csv(capsys, tmp_path, monkeypatch):
+    import errno
+
+    import antpath.experiments.campaign as campaign
+
+    def full(fd, data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(campaign.os, "write", full)
+    code, out, err = run(capsys, "reproduce", "--quick", "--maps", "demo20", "--algorithms", "aco", "--seeds", "1",
+                         "--out", tmp_path, "--no-progress")
+    assert_one_line_error(code, out, err, [f"cannot write {tmp_path / 'runs.csv'}", "No space left", "--resume"])

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, TextIO
 
-from ..errors import AntpathWarning, CampaignError, CampaignLocked, OutputExists
+from ..errors import AntpathWarning, CampaignError, CampaignLocked, OutputExists, OutputWriteError
 from ..grid import Cell, GridMap
 from ..outputs import check_output_folder
 from ..result import PlanResult
@@ -225,10 +225,14 @@ class RowWriter:
 
     def _write(self, data: bytes) -> None:
         view = memoryview(data)
-        while view:
-            written = os.write(self._fd, view)
-            view = view[written:]
-        os.fsync(self._fd)
+        try:
+            while view:
+                written = os.write(self._fd, view)
+                view = view[written:]
+            os.fsync(self._fd)
+        except OSError as exc:  # a full disk, a quota: one line naming the CSV (the rows so far are kept)
+            raise OutputWriteError(f"cannot write {self.path}: {exc.strerror or exc}; free some space, then "
+                                   "--resume") from None
 
     def write(self, row: Mapping[str, Any]) -> None:
         if self.header is None:
