@@ -117,3 +117,7 @@ class CampaignLocked(CampaignError):
 
 class AntpathWarning(UserWarning):
     """An option that has no effect here, or a value antpath changed (the CLI prints one line)."""
+
+
+class InvalidCoverPath(AntpathError, AssertionError):
+    """A coverage path that breaks the contract: a jump, a corner cut, a cell not reachable or forbidden, not dock to dock."""

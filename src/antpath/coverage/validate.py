@@ -15,11 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import AntpathError
+from ..errors import InvalidCoverPath
 
-
-class InvalidCoverPath(AntpathError, AssertionError):
-    """A coverage path that breaks the contract (raised by ``validate_cover_path(..., raise_=True)``)."""
+__all__ = ["InvalidCoverPath", "validate_cover_path"]
 
 
 def validate_cover_path(path, reachable: np.ndarray, dock=None, *, forbidden: np.ndarray | None = None,
