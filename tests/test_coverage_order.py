@@ -97,9 +97,12 @@ def test_nearest_neighbour_takes_the_nearest_node_of_an_unvisited_cluster():
 
 
 def test_exact_refuses_large_instances_with_a_clear_error():
-    inst = random_instance(0, 17, 1)
-    with pytest.raises(InstanceTooLarge, match="at most 16 clusters besides the dock, this instance has 17"):
-        solve_order(inst, "exact")
+    with pytest.raises(InstanceTooLarge, match="at most 20 clusters besides the dock, this instance has 21"):
+        solve_order(random_instance(0, 21, 1), "exact")
+    with pytest.raises(InstanceTooLarge, match=r"would take about 3.1e\+09 steps \(2\*\*19 subsets x 77\*\*2 nodes\)"):
+        solve_order(coverage_instance(seed=5, n_clusters=19, variants=4), "exact")
+    with pytest.raises(InstanceTooLarge, match=r"would need a 612 MiB table"):
+        solve_order(coverage_instance(seed=5, n_clusters=19, variants=8), "exact")
     with pytest.raises(InstanceTooLarge, match="at most 3 clusters"):
         solve_order(random_instance(0, 4, 1), "exact", max_clusters=3)
 
@@ -119,7 +122,7 @@ def test_yardstick_is_exact_when_small():
 
 
 def test_yardstick_uses_ortools_beyond_exact_and_is_never_worse_than_nn2opt():
-    inst = coverage_instance(seed=6, n_clusters=18, variants=4)
+    inst = coverage_instance(seed=6, n_clusters=22, variants=4)
     r = solve_order(inst, "yardstick", solution_limit=50, time_limit_s=2.0)
     assert r.method in ("yardstick-ortools", "yardstick-nn2opt")
     assert not r.optimal

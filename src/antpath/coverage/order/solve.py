@@ -8,7 +8,8 @@ Methods:
   deterministic, no parameters.
 - ``"yardstick"``: exact Held-Karp when small, else OR-tools polished, never worse than
   nn2opt (:mod:`.yardstick`); parameters ``solution_limit``, ``time_limit_s``.
-- ``"exact"``: Held-Karp (:mod:`.exact`), refused above ``max_clusters`` (default 16).
+- ``"exact"``: Held-Karp (:mod:`.exact`), refused above ``max_clusters`` (default 20)
+  or beyond its table and step bounds (:func:`.exact.check_size`).
 
 Examples
 --------

@@ -1,7 +1,8 @@
 """The yardstick: the strongest ordering we can afford, against which the colony is measured.
 
-- Up to :data:`~antpath.coverage.order.exact.MAX_CLUSTERS` clusters besides the dock:
-  Held-Karp (:mod:`.exact`), the proven optimum.
+- Whenever Held-Karp takes the instance (:func:`.exact.check_size`: up to 16 clusters
+  besides the dock at 8 variants, 18 at 4, about a second and a half at most): the proven
+  optimum.
 - Larger: OR-tools' routing solver on the same matrix. It takes asymmetric costs as they
   are and solves the generalized TSP directly, one mandatory disjunction per cluster
   ("exactly one of these nodes"). fast-tsp, the other candidate, is symmetric-only with
@@ -33,7 +34,8 @@ import time
 
 import numpy as np
 
-from .exact import MAX_CLUSTERS, MAX_TABLE_BYTES, solve_exact
+from ...errors import InstanceTooLarge
+from .exact import check_size, solve_exact
 from .instance import GTSPInstance, OrderResult
 from .nn2opt import local_search, solve_nn2opt
 
@@ -57,11 +59,14 @@ def exact_fits(instance: GTSPInstance) -> bool:
     Examples
     --------
     >>> from antpath.coverage.order.generate import random_instance
-    >>> exact_fits(random_instance(seed=0, n_clusters=5)), exact_fits(random_instance(seed=0, n_clusters=20))
+    >>> exact_fits(random_instance(seed=0, n_clusters=5)), exact_fits(random_instance(seed=0, n_clusters=25))
     (True, False)
     """
-    m = instance.n_clusters - 1
-    return m <= MAX_CLUSTERS and (1 << m) * instance.n_nodes * 8 <= MAX_TABLE_BYTES
+    try:
+        check_size(instance)
+    except InstanceTooLarge:
+        return False
+    return True
 
 
 def integer_costs(cost: np.ndarray) -> np.ndarray:
@@ -148,7 +153,7 @@ def solve_yardstick(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT
     Examples
     --------
     >>> from antpath.coverage.order.generate import random_instance
-    >>> r = solve_yardstick(random_instance(seed=3, n_clusters=18), solution_limit=200, time_limit_s=1.0)
+    >>> r = solve_yardstick(random_instance(seed=3, n_clusters=25), solution_limit=200, time_limit_s=1.0)
     >>> r.method in ("yardstick-ortools", "yardstick-nn2opt"), r.optimal
     (True, False)
     """
