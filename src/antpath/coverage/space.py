@@ -32,9 +32,7 @@ import numpy as np
 from scipy import ndimage
 
 from ..errors import InvalidParameter, KeepoutMismatch, NothingAdmissible, OutsideMap, StartNotReachable
-from ..grid import GridMap
-
-Cell = tuple[int, int]
+from ..grid import Cell, GridMap
 
 #: 4-connectivity: the components of "8-connected without corner cutting"
 FOUR = ndimage.generate_binary_structure(2, 1)
