@@ -9,8 +9,10 @@ targets here before any work starts:
 - an existing target that antpath did not write is refused unless ``force`` (``--force``).
 
 **How antpath output is recognised** (by content, not by name): a file is antpath's when
-its first or last 64 KiB hold the mark ``antpath`` (:data:`MARK`), or when it is a
-campaign CSV (its first line starts with ``key,``). Every figure antpath draws carries
+its first or last 64 KiB hold the mark ``antpath`` (:data:`MARK`) followed by what wrote
+it (``antpath figure``, ``antpath map``, ``antpath bench``, ...; the word alone, as in
+someone's notes, is no mark), or when it is a campaign CSV (its first line starts with
+``key,``). Every figure antpath draws carries
 the mark in its metadata (PNG text chunk ``Software``, PDF/SVG ``Creator``, a GIF
 comment), every report names the ``antpath`` command that wrote it, and the campaign
 lock file holds it. Map files carry no mark (the formats have no room for one in
@@ -39,6 +41,7 @@ True
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 from collections.abc import Iterable
 from pathlib import Path
@@ -53,6 +56,9 @@ _PEEK = 65536
 CSV_PREFIX = b"key,"
 
 PathLike = str | os.PathLike
+#: the mark followed by what antpath wrote: "antpath figure", "antpath map", the reports'
+#: "antpath reproduce ..." command lines; the word "antpath" alone (in someone's notes) is no mark
+_MARKED = re.compile(rb"antpath (?:figure|animation|map|campaign lock|reproduce|bench|sweep|tune|floorplan|poses)")
 
 
 def written_by_antpath(path: PathLike) -> bool:
@@ -77,8 +83,7 @@ def written_by_antpath(path: PathLike) -> bool:
                 tail = stream.read(_PEEK)
     except OSError:
         return False
-    token = MARK.encode()
-    return head.startswith(CSV_PREFIX) or token in head or token in tail
+    return head.startswith(CSV_PREFIX) or bool(_MARKED.search(head) or _MARKED.search(tail))
 
 
 def same_file(a: PathLike, b: PathLike) -> bool:
