@@ -37,7 +37,7 @@ DEFAULT_OUT = "antpath-out/bench"
 
 DESCRIPTION = """\
 Run planners on MovingAI benchmark scenarios and measure each path's gap to the
-exact optimum (Dijkstra, computed here, and checked against the published one).
+exact optimum (computed here by an exact planner, and checked against the published one).
 
 SCEN_OR_DIR is a .scen file or a folder (every *.scen under it); each scenario's map
 is looked up beside its .scen file. K scenarios per bucket are picked

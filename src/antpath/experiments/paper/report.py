@@ -339,7 +339,7 @@ def render(
         "printed beside ours and labelled as the paper's. Our `acs` (Ant Colony System) stands in "
         "for its L[9]-IACO row, whose reference is not given; `mmas` has no paper row. Lengths are "
         "in cells (1 straight, sqrt 2 diagonal), under the no-corner-cutting move rule; the exact "
-        "optimum is Dijkstra's under the same rule. The first-best iteration is the first "
+        "optimum is A*'s under the same rule. The first-best iteration is the first "
         "iteration that found the run's own final best: a colony that settles early on a poor "
         "path also scores low, so read it beside the best length.",
         "",
