@@ -112,6 +112,9 @@ CAMPAIGN_CASES: dict[str, CommandCase] = {
                                               ["--start must be ROW,COL (two integers)"]),
     "cover-start-m-underscore": CommandCase(["cover", "demo20", "--start-m", "1_0,2"],
                                             ["--start-m must be X,Y (two numbers, metres)"]),
+    "cover-radius-m-without-resolution": CommandCase(["cover", "{tmp}/t.txt", "--robot-radius-m", "0.3"],
+                                                     ["a robot radius in metres needs the map's resolution",
+                                                      "--resolution"], {"t.txt": "0 0\n0 0\n"}),
     "generate-rooms-unicode-digits": CommandCase(["generate", "floorplan", "--seed", "1", "--rooms", "\u0663",
                                                   "--out", "{tmp}/fp.yaml"], ["--rooms must be MIN,MAX"]),
 }

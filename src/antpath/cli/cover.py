@@ -107,6 +107,9 @@ def add_parser(subparsers: Any) -> None:
     radius.add_argument("--robot-radius-m", type=float, metavar="R", help="robot radius in metres (default 0.15)")
     radius.add_argument("--robot-radius", type=float, metavar="CELLS", help="robot radius in cells")
     p.add_argument("--tool-width-m", type=float, metavar="W", help="cleaning width in metres (default 2 x radius)")
+    p.add_argument("--resolution", type=float, metavar="M",
+                   help="metres per cell, for maps that declare none (text, .npy, images, .map): needed by "
+                        "the lengths in metres (ROS maps declare their own)")
     p.add_argument("--keepout", metavar="MASK", help="Nav2 keepout mask (YAML+PGM) or map file of the same shape")
     p.add_argument("--rooms", default="auto", metavar="auto|none|LABELS",
                    help="auto: segment rooms (default); none: one room; or a labels image / .npy")
@@ -142,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
     from ..coverage.space import xy_cell
     from ..io import load_map
 
-    grid = load_map(args.map)
+    grid = load_map(args.map, resolution=args.resolution)
     _check_outputs(args)
     start = parse_pair(args.start, "--start", int)
     if args.start_m is not None:

@@ -89,8 +89,28 @@ def radius_in_cells(grid: GridMap, robot_radius: float | None, robot_radius_m: f
     value = float(value)
     if not math.isfinite(value) or value < 0:
         raise InvalidParameter(f"robot radius must be a non-negative number, got {value}")
+    if robot_radius is None:
+        require_resolution(grid, "a robot radius in metres")
     # rounding keeps 0.15 / 0.05 at 3 cells, not 2.9999999999999996
     return value if robot_radius is not None else round(value / grid.resolution, 9)
+
+
+def require_resolution(grid: GridMap, what: str) -> None:
+    """Refuse a length in metres on a map that declares no resolution (it would be read as cells).
+
+    >>> import numpy as np
+    >>> require_resolution(GridMap(np.zeros((2, 2), bool), resolution=0.05), "a radius")  # declared: fine
+
+    Raises
+    ------
+    InvalidParameter
+        When ``grid.resolution_declared`` is False.
+    """
+    if not grid.resolution_declared:
+        raise InvalidParameter(
+            f"{what} needs the map's resolution, and {grid.name or 'this map'} declares none (only ROS map YAMLs "
+            "do); pass --resolution M (resolution=M in load_map) or give it in cells"
+        )
 
 
 def load_keepout(source, like: GridMap) -> np.ndarray:
@@ -222,6 +242,8 @@ def _tool_width(grid: GridMap, radius: float, cells: float | None, metres: float
         raise InvalidParameter(f"tool width must be a number, got {value!r}")
     if not math.isfinite(float(value)) or float(value) <= 0:
         raise InvalidParameter(f"tool width must be a positive number, got {float(value)}")
+    if cells is None:
+        require_resolution(grid, "a tool width in metres")
     return float(value) if cells is not None else float(value) / grid.resolution
 
 
