@@ -7,7 +7,12 @@ the needed sources only, computed by a compiled bucket-queue Dijkstra (Dial's al
 every move costs 1 or sqrt(2), so with buckets one unit wide no node of the current bucket
 can improve another of the same bucket and each bucket is final when reached; the search is
 linear in the room's size, several times faster than a binary heap here. Shortest paths are
-read back from its predecessors, the search stopping once the target is settled.
+read back from its predecessors, the search stopping once the target is settled, then
+straightened (:func:`straighten`): among the many shortest paths of an 8-connected grid the
+search returns one that may zig-zag between straight and diagonal moves, each zig a 45
+degree turn for the robot; straightening replaces runs of it by the two-leg octile path
+(diagonal then straight, or straight then diagonal) wherever that is free, which has exactly
+the same length and one turn.
 ``tests/test_coverage_plan.py`` holds it equal to ``scipy.sparse.csgraph.dijkstra``.
 
 Examples
@@ -18,7 +23,7 @@ Examples
 >>> round(float(g.distances([(0, 0)], [(2, 2), (0, 2)])[0, 0]), 4)
 2.8284
 >>> g.path((0, 0), (2, 1)).tolist()
-[[0, 0], [1, 0], [2, 1]]
+[[0, 0], [1, 1], [2, 1]]
 """
 
 from __future__ import annotations
@@ -74,6 +79,107 @@ def bucket_dijkstra(nbr, length, source, is_target, n_targets, dist, pred, settl
                     used += 1
         k += 1
     return used
+
+
+@njit(cache=True)
+def _legs_free(mask, a_r, a_c, b_r, b_c, diagonal_first):
+    """True when the two-leg octile path a -> b (diagonal first or last) stays on the mask, no corner cut."""
+    dr, dc = b_r - a_r, b_c - a_c
+    sr, sc = (dr > 0) - (dr < 0), (dc > 0) - (dc < 0)
+    n_diag = min(abs(dr), abs(dc))
+    n_straight = max(abs(dr), abs(dc)) - n_diag
+    # the straight leg moves along the longer axis
+    tr, tc = (sr, 0) if abs(dr) > abs(dc) else (0, sc)
+    r, c = a_r, a_c
+    for leg in range(2):
+        diagonal = (leg == 0) == diagonal_first
+        steps = n_diag if diagonal else n_straight
+        for _ in range(steps):
+            if diagonal:
+                if not (mask[r + sr, c] and mask[r, c + sc] and mask[r + sr, c + sc]):
+                    return False
+                r, c = r + sr, c + sc
+            else:
+                r, c = r + tr, c + tc
+                if not mask[r, c]:
+                    return False
+    return True
+
+
+@njit(cache=True)
+def _straighten(points, mask, out):
+    """Greedy string pulling under the octile metric (see :func:`straighten`); returns the count in ``out``."""
+    m = points.shape[0]
+    n = 0
+    i = 0
+    while i < m - 1:
+        best, best_first, misses = i + 1, True, 0
+        for j in range(i + 2, m):
+            ok_first = _legs_free(mask, points[i, 0], points[i, 1], points[j, 0], points[j, 1], True)
+            if ok_first or _legs_free(mask, points[i, 0], points[i, 1], points[j, 0], points[j, 1], False):
+                best, best_first, misses = j, ok_first, 0
+            else:
+                misses += 1
+                if misses > 16:  # the wall is between us: a later point will not come free again soon
+                    break
+        # write the legs from points[i] to points[best]
+        r, c = points[i, 0], points[i, 1]
+        b_r, b_c = points[best, 0], points[best, 1]
+        dr, dc = b_r - r, b_c - c
+        sr, sc = (dr > 0) - (dr < 0), (dc > 0) - (dc < 0)
+        n_diag = min(abs(dr), abs(dc))
+        n_straight = max(abs(dr), abs(dc)) - n_diag
+        tr, tc = (sr, 0) if abs(dr) > abs(dc) else (0, sc)
+        out[n, 0], out[n, 1] = r, c
+        n += 1
+        for leg in range(2):
+            diagonal = (leg == 0) == best_first
+            steps = n_diag if diagonal else n_straight
+            for _ in range(steps):
+                if diagonal:
+                    r, c = r + sr, c + sc
+                else:
+                    r, c = r + tr, c + tc
+                out[n, 0], out[n, 1] = r, c
+                n += 1
+        n -= 1  # points[best] starts the next run
+        i = best
+    out[n, 0], out[n, 1] = points[m - 1, 0], points[m - 1, 1]
+    return n + 1
+
+
+def straighten(points: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """A shortest path with the same length and fewer turns: zig-zags pulled into two-leg octile runs.
+
+    ``points`` is a shortest 8-connected path on ``mask`` (no corner cutting); every run of it
+    from a point ``p`` to a later point ``q`` is replaced by the two-leg path ``p -> q`` (all
+    diagonal moves, then all straight, or the other way round) when that path is free. A
+    sub-path of a shortest path is shortest, and the two-leg path is as short as any, so the
+    length is unchanged (the same numbers of straight and diagonal moves). The result never
+    turns more, in total, than ``points``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> zigzag = np.array([[0, 0], [1, 1], [1, 2], [2, 3], [2, 4]])
+    >>> straighten(zigzag, np.ones((3, 5), bool)).tolist()
+    [[0, 0], [1, 1], [2, 2], [2, 3], [2, 4]]
+    """
+    pts = np.ascontiguousarray(points, np.int64).reshape(-1, 2)
+    if len(pts) < 3:
+        return pts
+    out = np.empty((2 * len(pts) + 2, 2), np.int64)
+    n = _straighten(pts, np.ascontiguousarray(mask, np.bool_), out)
+    # the greedy pull can add a turn where a leg meets the rest: keep whichever turns less
+    return out[:n].copy() if _turning(out[:n]) <= _turning(pts) else pts
+
+
+def _turning(points: np.ndarray) -> float:
+    """Sum of |turn| at the vertices of a cell path, radians."""
+    step = np.diff(points, axis=0)
+    heading = np.arctan2(step[:, 0], step[:, 1])
+    turn = np.abs((np.diff(heading) + np.pi) % (2 * np.pi) - np.pi)
+    return float(turn.sum())
 
 
 @njit(cache=True)
@@ -187,7 +293,7 @@ class MaskGraph:
         reset(work[3], used, dist, pred, work[2])
         if not found:
             raise NoPath(f"no transit from {tuple(a)} to {tuple(b)} on the reachable cells")
-        return self.cells[chain[::-1]] + self.offset
+        return straighten(self.cells[chain[::-1]], self.mask) + self.offset
 
     def _work(self) -> tuple:
         """Search arrays kept between searches (reset after each one, cell by cell)."""
