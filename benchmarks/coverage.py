@@ -21,6 +21,12 @@ zones). Radii 0.15 m and 0.3 m, tool width 2r, default options otherwise.
     python benchmarks/coverage.py                  # every shared map, 10 generated plans
     python benchmarks/coverage.py --quick          # turtlebot3, aws_small_house, 2 generated plans
     python benchmarks/coverage.py --generated 4 --radii 0.3 --order nn2opt --jsonl rows.jsonl --figures figs/
+    python benchmarks/coverage.py --ablation       # the colony's switches, 10 generated plans x 10 seeds
+
+``--ablation`` measures the ordering alone: each generated plan is planned once at r = 0.15 m
+(the rooms chained by an nn2opt ordering), and its rooms' instances (``CoverResult.instances``)
+are re-solved by the colony with each of the paper's ideas switched, over 10 colony seeds,
+beside the yardstick (solved once per plan) and nearest neighbour + 2-opt on the same instances.
 """
 
 from __future__ import annotations
@@ -39,7 +45,7 @@ import numpy as np
 
 import antpath
 from antpath.coverage.generate import generate_floorplan
-from antpath.coverage.planner import STAGES, cover
+from antpath.coverage.planner import STAGES, cover, solve
 from antpath.coverage.validate import validate_cover_path
 from antpath.viz.coverage import save_cover_figure
 
@@ -54,6 +60,18 @@ SHARED = (
 )
 QUICK_SHARED = ("turtlebot3", "aws_small_house")
 TARGETS = dict(coverage=0.99, overlap=1.3, length_ratio=1.25)
+#: --ablation: the colony's switches (order/colony.py; defaults adaptive_rho off, the others on)
+ABLATION = (
+    ("defaults", {}),
+    ("adaptive_rho on", dict(adaptive_rho=True)),
+    ("high_quality off", dict(high_quality=False)),
+    ("weakening off", dict(weakening=False)),
+    ("local_search off", dict(local_search=False)),
+    ("local_search off + adaptive_rho on", dict(local_search=False, adaptive_rho=True)),
+    ("local_search off + high_quality off", dict(local_search=False, high_quality=False)),
+)
+ABLATION_RADIUS_M = 0.15
+ABLATION_SEEDS = range(10)
 
 
 def cases(args: argparse.Namespace) -> list[tuple[str, antpath.GridMap, object]]:
@@ -148,6 +166,39 @@ def print_table(rows: list[dict]) -> None:
               f"over {len(gaps)} rows.")
 
 
+def ablation(n_plans: int) -> None:
+    """The --ablation table: per switch setting, the colony's order cost over plans x seeds."""
+    plans = []  # (instances, yardstick cost, nn2opt cost) per generated plan
+    for seed in range(n_plans):
+        plan = generate_floorplan(seed, keepout=seed % 2 == 1)
+        r = cover(plan.grid, robot_radius_m=ABLATION_RADIUS_M, keepout=plan.keepout, order="nn2opt",
+                  yardstick=False)
+        yard = sum(solve(inst, "yardstick").cost for inst in r.instances)
+        plans.append((r.instances, yard, sum(solve(inst, "nn2opt").cost for inst in r.instances)))
+        print(f"  generated seed {seed}: {len(r.instances)} rooms, yardstick {yard:.2f} m", file=sys.stderr, flush=True)
+    print(f"| colony (r = {ABLATION_RADIUS_M:g} m, {n_plans} generated plans x {len(ABLATION_SEEDS)} seeds) "
+          "| median gap to yardstick | worst gap | median gap to nn2opt | pairs <= yardstick "
+          "| pairs <= nn2opt | colony s per plan |")
+    print("|---|---|---|---|---|---|---|")
+    for name, switches in ABLATION:
+        gaps, vs_nn, seconds = [], [], []
+        for instances, yard, nn in plans:
+            for colony_seed in ABLATION_SEEDS:
+                t0 = time.perf_counter()
+                cost = sum(solve(inst, "aco", seed=colony_seed, **switches).cost for inst in instances)
+                seconds.append(time.perf_counter() - t0)
+                gaps.append(cost / yard - 1.0)
+                vs_nn.append(cost / nn - 1.0)
+        n = len(gaps)
+        print(f"| {name} | {np.median(gaps):+.2%} | {max(gaps):+.2%} | {np.median(vs_nn):+.2%} "
+              f"| {sum(g <= 1e-9 for g in gaps)} of {n} | {sum(g <= 1e-9 for g in vs_nn)} of {n} "
+              f"| {np.median(seconds):.2f} |", flush=True)
+    yard_gaps = [nn / yard - 1.0 for _, yard, nn in plans]
+    print(f"\nnn2opt against the yardstick on the same instances: median gap {np.median(yard_gaps):+.2%}, "
+          f"worst {max(yard_gaps):+.2%} over {len(plans)} plans. Pairs <= yardstick: (plan, colony seed) "
+          "pairs whose summed order cost is at most the yardstick's.")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--quick", action="store_true", help="turtlebot3, aws_small_house and 2 generated plans")
@@ -159,6 +210,8 @@ def main() -> None:
     parser.add_argument("--no-yardstick", action="store_true", help="skip the yardstick (faster, no gap column)")
     parser.add_argument("--jsonl", type=Path, help="also append one JSON object per row to this file")
     parser.add_argument("--figures", type=Path, metavar="DIR", help="also draw each plan to DIR/<map>_r<r>.png")
+    parser.add_argument("--ablation", action="store_true",
+                        help="the colony's switches over the generated plans at r = 0.15 m (ordering only)")
     args = parser.parse_args()
     if args.generated is None:
         args.generated = 2 if args.quick else 10
@@ -168,6 +221,9 @@ def main() -> None:
     print(f"command: `{command}`\n")
     print(f"machine: {platform.platform()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
           f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}\n")
+    if args.ablation:
+        ablation(args.generated)
+        return
     rows = []
     for label, grid, keepout in cases(args):
         for radius in radii:

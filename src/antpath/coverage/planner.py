@@ -162,7 +162,7 @@ def _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clo
         stage_seconds=stage, seed=seed, start=space.start, resolution=grid.resolution, origin=grid.origin,
         map_name=grid.name, parameters=params, counts=counts, history=plan.history, free=space.free,
         reachable=space.reachable, sweepable=space.sweepable, covered=m.covered, passes=m.passes,
-        rooms=labels, cells=cell_labels, forbidden=space.forbidden,
+        rooms=labels, cells=cell_labels, forbidden=space.forbidden, instances=plan.instances,
     )
 
 
@@ -407,6 +407,7 @@ class _Plan:
         self.method_name = order
         self.history: list[dict] | None = None
         self.nodes = 0
+        self.instances: list[GTSPInstance] = []  # one per room, in visiting order
 
     def run(self) -> None:
         res = self.space.grid.resolution
@@ -431,6 +432,7 @@ class _Plan:
         with self.clock("cost_matrix"):
             instance, entries, exits = self._instance(sweep, at, target, res)
         self.nodes += instance.n_nodes
+        self.instances.append(instance)
         chosen = self._order(instance)
         with self.clock("assembly"):
             for node in chosen.tour[1:]:

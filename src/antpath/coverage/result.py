@@ -75,6 +75,9 @@ class CoverResult:
     rooms: Any = field(default=None, repr=False)  # int labels, 0 = no room
     cells: Any = field(default=None, repr=False)  # int decomposition labels, 0 = none
     forbidden: Any = field(default=None, repr=False)  # keepout cells
+    # the rooms' ordering problems (GTSPInstance), in visiting order: re-solve them to compare
+    # orderings on the very same instances (benchmarks/coverage.py --ablation)
+    instances: Any = field(default=None, repr=False)
 
     @property
     def order_gap(self) -> float | None:
