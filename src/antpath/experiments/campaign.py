@@ -586,13 +586,16 @@ def _acquire(folder: Path, option: str) -> int:
     fd = os.open(folder / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
+    except BlockingIOError:
         holder = _holder(fd)
         os.close(fd)
         raise CampaignLocked(
             f"{option} {folder} is in use by another antpath campaign ({holder}); wait for it to finish, "
             f"or choose another {option}"
         ) from None
+    except OSError as exc:  # a file system without locks (some network mounts): run, but say so
+        warnings.warn(f"{option} {folder} cannot be locked ({exc.strerror or exc}); nothing stops a second "
+                      "campaign from writing there at the same time", AntpathWarning, stacklevel=4)
     os.ftruncate(fd, 0)
     os.pwrite(fd, f"{os.getpid()} antpath campaign lock\n".encode(), 0)
     return fd
