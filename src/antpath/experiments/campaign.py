@@ -641,7 +641,8 @@ def hold_folder(folder: str | os.PathLike, option: str = "--out") -> Iterator[Pa
         yield path
     finally:
         del _HELD[key]
-        fcntl.flock(fd, fcntl.LOCK_UN)
+        with contextlib.suppress(OSError):  # never locked (a file system without locks)
+            fcntl.flock(fd, fcntl.LOCK_UN)
         os.close(fd)
 
 
