@@ -126,3 +126,77 @@ def test_inflated_and_cached_maps_keep_their_name_and_stay_read_only():
     table = g.neighbours()
     assert table.cells.dtype == np.int32 and table.cells.shape == (25, 8) and table.step_cost.shape == (25, 8)
     assert table is g.neighbours() and table is not g.neighbours(4)
+
+
+def test_the_unknown_mask_is_a_read_only_bool_copy_of_the_map_shape():
+    mask = np.array([[0, 1, 1], [0, 0, 2]])
+    g = GridMap(np.zeros((2, 3), dtype=bool), unknown=mask)
+    mask[0, 0] = 1
+    assert g.unknown.dtype == bool and g.unknown.tolist() == [[False, True, True], [False, False, True]]
+    assert not g.unknown.flags.writeable
+    assert GridMap(np.zeros((2, 3), dtype=bool)).unknown is None
+    with pytest.raises(antpath.InvalidMap) as err:
+        GridMap(np.zeros((2, 3), dtype=bool), unknown=np.zeros((3, 2), dtype=bool))
+    assert str(err.value) == "the unknown mask is (3, 2), the map (2, 3)"
+    copy = GridMap(g.blocked, resolution_declared=True)
+    assert copy.resolution_declared is True and copy.resolution == 1.0
+
+
+@pytest.mark.parametrize("value, blocked", [
+    ([[0, 2], [0, 0]], [[False, True], [False, False]]),
+    (np.array([[0.0, 0.5], [1.0, 0.0]]), [[False, True], [True, False]]),
+    (np.array([[True, False]]), [[True, False]]),
+    ([[1, 1]], [[True, True]]),
+])
+def test_as_grid_reads_nonzero_as_obstacle(value, blocked):
+    from antpath.grid import as_grid
+
+    assert as_grid(value).blocked.tolist() == blocked
+    g = GridMap(np.zeros((1, 1), dtype=bool))
+    assert as_grid(g) is g
+
+
+@pytest.mark.parametrize("value, error, message", [
+    ("map.txt", antpath.InvalidParameter, "expected a GridMap or a 2-D array, got the path 'map.txt'; read a file"),
+    ([[0, 1], [0]], antpath.InvalidMap, "a grid map needs a 2-D array of cells (True / nonzero = obstacle): "),
+    ([["a", "b"]], antpath.InvalidMap, "a grid map needs a 2-D array of numbers or booleans (True / nonzero = obstacle), "
+                                        "got <U1 values"),
+    ([[0.0, float("nan")]], antpath.InvalidMap, "a grid map array holds NaN; mark each cell 0 (free) or nonzero"),
+])
+def test_as_grid_refuses_what_is_not_a_map(value, error, message):
+    from antpath.grid import as_grid
+
+    with pytest.raises(error) as err:
+        as_grid(value)
+    assert str(err.value).startswith(message)
+
+
+def test_inflating_by_metres_needs_a_declared_resolution():
+    g = GridMap(np.pad([[1]], 3).astype(bool), name="pad")
+    with pytest.raises(antpath.InvalidParameter) as err:
+        g.inflate(robot_radius_m=0.3)
+    assert str(err.value) == (
+        "a robot radius in metres needs the map's resolution, and pad declares none (only ROS map YAMLs do); "
+        "pass --resolution M (resolution=M in load_map) or give the radius in cells with --robot-radius (robot_radius=)")
+    with pytest.raises(antpath.InvalidParameter, match="and this map declares none"):
+        GridMap(g.blocked).inflate(robot_radius_m=0.3)
+    metric = GridMap(g.blocked, resolution=0.1)
+    assert metric.inflate(robot_radius_m=0.15).blocked.tolist() == metric.inflate(1.5).blocked.tolist()
+    for bad in (-1.0, float("nan"), float("inf")):
+        with pytest.raises(antpath.InvalidParameter, match="robot radius must be a non-negative number"):
+            g.inflate(bad)
+
+
+def test_a_radius_under_one_cell_warns_that_it_grows_nothing():
+    g = GridMap(np.pad([[1]], 2).astype(bool))
+    from antpath.errors import AntpathWarning
+
+    with pytest.warns(AntpathWarning, match="a robot radius of 0.5 cells"):
+        assert g.inflate(0.5).blocked.sum() == 1
+    empty = GridMap(np.zeros((3, 3), dtype=bool))
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert empty.inflate(0.5).blocked.sum() == 0  # nothing to grow: no warning
+        assert g.inflate(0).blocked.sum() == 1 and g.inflate(1).blocked.sum() == 5
