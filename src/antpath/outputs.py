@@ -61,8 +61,24 @@ PathLike = str | os.PathLike
 _MARKED = re.compile(rb"antpath (?:figure|animation|map|campaign lock|reproduce|bench|sweep|tune|floorplan|poses)")
 
 
-def written_by_antpath(path: PathLike) -> bool:
+def mark(kind: str) -> str:
+    """The text that marks a file of ``kind`` (``figure``, ``floorplan``, ``poses``, ...) as antpath's.
+
+    >>> mark("poses")
+    'antpath poses'
+    """
+    return f"{MARK} {kind}"
+
+
+#: formats with no room for a mark, recognised by their shape: kind -> suffix -> how the file begins
+_SHAPES = {"poses": {".csv": b"x,y,yaw\n", ".json": b'{"header": {"frame_id": '}}
+
+
+def written_by_antpath(path: PathLike, kind: str | None = None) -> bool:
     """True when ``path`` is a file antpath wrote (see the module docstring for the rule).
+
+    With ``kind``, only a file antpath wrote as that kind counts (a pose export never
+    replaces a floor plan antpath generated, nor a figure).
 
     Examples
     --------
@@ -83,6 +99,12 @@ def written_by_antpath(path: PathLike) -> bool:
                 tail = stream.read(_PEEK)
     except OSError:
         return False
+    if kind is not None:
+        shape = _SHAPES.get(kind, {}).get(path.suffix.lower())
+        if shape is not None:
+            return head.replace(b"\r\n", b"\n").startswith(shape)
+        token = mark(kind).encode()
+        return token in head or token in tail
     return head.startswith(CSV_PREFIX) or bool(_MARKED.search(head) or _MARKED.search(tail))
 
 
@@ -104,7 +126,7 @@ def same_file(a: PathLike, b: PathLike) -> bool:
 
 
 def check_output(
-    path: PathLike, option: str, *, inputs: Iterable[PathLike] = (), force: bool = False
+    path: PathLike, option: str, *, inputs: Iterable[PathLike] = (), force: bool = False, kind: str | None = None
 ) -> Path:
     """Check that ``path`` may be written; return it as a Path.
 
@@ -118,6 +140,8 @@ def check_output(
         The run's input files; a target that is one of them is always refused.
     force : bool
         Replace an existing file antpath did not write.
+    kind : str, optional
+        Replace only a file antpath wrote as this kind (``"floorplan"``, ``"poses"``, ...).
 
     Returns
     -------
@@ -149,9 +173,10 @@ def check_output(
             )
     if target.is_dir():
         raise InvalidParameter(f"{option} {target} is a directory; give a file name to write")
-    if target.exists() and not force and not written_by_antpath(target):
+    if target.exists() and not force and not written_by_antpath(target, kind):
+        what = "antpath did not write it" if kind is None else f"antpath did not write it as {kind}"
         raise OutputExists(
-            f"{option} {target} exists and antpath did not write it; choose another file name, "
+            f"{option} {target} exists and {what}; choose another file name, "
             "or pass --force (force=True) to replace it"
         )
     return target

@@ -43,7 +43,7 @@ from scipy import ndimage
 
 from ..errors import InvalidParameter, UnsupportedOutput
 from ..grid import GridMap
-from .outputs import check_output, mark
+from ..outputs import check_output, mark
 
 Rect = tuple[int, int, int, int]  # (row0, col0, row1, col1), half-open, in cells
 
@@ -571,7 +571,7 @@ def save_floorplan(plan: FloorPlan, path: str | os.PathLike, *, force: bool = Fa
         raise UnsupportedOutput(
             f"cannot write floor plan {path}: a ROS map is a .yaml (or .yml) file naming its .pgm image"
         )
-    targets = check_output(floorplan_paths(path, plan.keepout is not None), "floorplan", force=force)
+    targets = [check_output(p, "--out", kind="floorplan", force=force) for p in floorplan_paths(path, plan.keepout is not None)]
     seed_note = f"seed {plan.seed}, {plan.grid.width}x{plan.grid.height} cells"
     contents = [
         _ros_yaml(targets[1].name, plan.grid, f"{mark('floorplan')} ({seed_note}); ROS map_server map"),

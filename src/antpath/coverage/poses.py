@@ -41,8 +41,11 @@ import numpy as np
 import yaml
 
 from ..errors import InvalidParameter, UnsupportedOutput
-from .outputs import CSV_HEADER, check_output, mark
+from ..outputs import check_output, mark
 from .result import CoverResult
+
+#: the first line of a pose CSV (no comment line, so any CSV reader takes it; it is also its mark)
+CSV_HEADER = "x,y,yaw"
 
 Pose = tuple[float, float, float]
 FORMATS = (".yaml", ".yml", ".json", ".csv")
@@ -233,7 +236,7 @@ def save_poses(
         raise UnsupportedOutput(
             f"cannot write poses to {path}: unknown extension {path.suffix!r}; use .yaml, .yml, .json or .csv"
         )
-    check_output(path, "poses", force=force)
+    check_output(path, "--poses", kind="poses", force=force)
     pose_list = poses(result, thin=thin, height=height)
     if suffix == ".csv":
         buffer = io.StringIO()

@@ -49,12 +49,12 @@ from matplotlib.patches import Circle, Patch
 from PIL import Image
 from scipy import ndimage
 
-from ..coverage.outputs import check_output, mark
 from ..coverage.result import CoverResult
 from ..errors import InvalidParameter, UnsupportedOutput
 from ..grid import GridMap
+from ..outputs import check_output, mark
 
-#: figure formats written (each can carry antpath's mark, see antpath.coverage.outputs)
+#: figure formats written (each can carry antpath's mark, see antpath.outputs)
 FIGURE_FORMATS = (".png", ".pdf", ".svg")
 KINDS = {"lane": ("tab:blue", "lanes"), "transit": ("tab:orange", "transits"), "edge": ("tab:green", "edge pass")}
 WALL, UNKNOWN_GREY, MISSED, FORBIDDEN = "#000000", "#c8c8c8", "#e7298a", "#e41a1c"
@@ -299,7 +299,7 @@ def _figure_path(path: str | os.PathLike, formats: tuple[str, ...], what: str, f
         raise UnsupportedOutput(
             f"cannot write {what} {path}: unknown extension {path.suffix!r}; use {', '.join(formats)}"
         )
-    check_output(path, "figure", force=force)
+    check_output(path, "--animate" if what == "animation" else "--plot", kind="figure", force=force)
     return path
 
 
