@@ -263,12 +263,13 @@ def test_kernel_and_reference_agree_on_ties_and_underflowed_weights(weights, q0)
     state = seed_state(5)
     twin = reference.XorShift64Star(int(state[0]))
     walk(moves, tau, eta_beta, 1.0, start, 0, ants, max_steps, state, buffers, q0=q0)
+    ref_tau = tau.tolist()  # one pheromone for all ants, as the kernel's
     for k in range(ants):
         if q0 == 0.0:  # the reference's defaults: q0 0, no local update, no backtracking
-            cells, taken, status = reference.ant_walk(moves.tolist(), tau.tolist(), eta_beta.tolist(), 1.0, start, 0,
+            cells, taken, status = reference.ant_walk(moves.tolist(), ref_tau, eta_beta.tolist(), 1.0, start, 0,
                                                       max_steps, twin)
         else:
-            cells, taken, status = reference.ant_walk(moves.tolist(), tau.tolist(), eta_beta.tolist(), 1.0, start, 0,
+            cells, taken, status = reference.ant_walk(moves.tolist(), ref_tau, eta_beta.tolist(), 1.0, start, 0,
                                                       max_steps, twin, q0=q0)
         n = int(buffers["path_len"][k])
         assert buffers["path_cells"][k, :n].tolist() == cells
@@ -299,3 +300,12 @@ def test_reference_updates_at_their_defaults_and_edges():
     tau_max = 10.0 / (0.1 * 1.0)
     tau_min = tau_max * (1 - 0.5) / (3 * 0.5)
     assert bounded == pytest.approx({(0, 2): tau_min, (1, 2): tau_min, (2, 2): tau_min})  # 10.45 lifted to tau_min
+
+
+def test_one_reference_step_at_its_default_q0_draws_formula_1():
+    moves = random_grid(3, size=6, density=0.0).neighbours().cells.tolist()
+    weight = lambda cell, d: float(d + 1)  # noqa: E731
+    a, b = reference.XorShift64Star(99), reference.XorShift64Star(99)
+    steps = [reference.ant_step(moves, weight, 14, {14}, a) for _ in range(50)]
+    assert steps == [reference.ant_step(moves, weight, 14, {14}, b, q0=0.0) for _ in range(50)]
+    assert len(set(steps)) > 2  # a draw, not the best move every time

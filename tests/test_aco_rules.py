@@ -337,8 +337,12 @@ def test_acs_local_update_pulls_walked_edges_back_to_tau0():
 def test_history_counts_moves_retreats_and_the_mean_of_arrived_walks(backtrack):
     # one ant on the stub corridor: it walks 6 moves to the goal, or 5 into the stub and sticks;
     # backtracking out of the stub costs 2 retreats, each undoing a move: 6 + 2 x 2 = 10 moves
-    r = antpath.plan(stub_corridor(), (1, 0), (1, 6), algorithm="aco", seed=3, ants=1, beta=0.0, iterations=12,
-                     backtrack=backtrack)
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no mean of an empty array (numpy's RuntimeWarning)
+        r = antpath.plan(stub_corridor(), (1, 0), (1, 6), algorithm="aco", seed=3, ants=1, beta=0.0, iterations=12,
+                         backtrack=backtrack)
     h = r.history
     for arrived, steps, retreats, mean, best in zip(h["arrived"], h["steps"], h["retreats"], h["mean"], h["best"]):
         if arrived:
@@ -363,6 +367,7 @@ def test_run_colony_result_names_its_run():
         assert 0 <= r.seconds <= wall  # the run's own time, within the call's
     lost = run_colony(grid, (0, 0), (7, 7), PRESETS["aco"], seed=1, ants=3, iterations=2, max_steps=3)
     assert not lost.found and lost.path == [] and lost.length == math.inf and lost.turns == 0
+    assert lost.first_best_iteration is None
 
 
 def test_memory_guard_counts_cells_and_walk_slots(monkeypatch):
@@ -424,6 +429,10 @@ def test_mmas_evaporates_before_any_ant_arrives_and_bounds_a_one_move_walk():
     assert r.history["arrived"][0] == 0
     tau0 = 10.0 / (0.1 * 6.0)  # Q / (rho * octile distance)
     assert snapshots[1][0, 0] == pytest.approx(0.9 * tau0, rel=1e-12)
+    # the floor holds before any arrival too
+    _, floored, _ = watch(stub_corridor(), (1, 0), (1, 6), "mmas", seed=12, ants=1, beta=0.0, iterations=1,
+                          tau_floor=1000.0)
+    assert (floored[1] == 1000.0).all()
     # a one-move map: tau_max = Q / (rho L) = 100, tau_min = tau_max (1 - p) / (3 p) with p = p_best ** (1 / 1)
     pair = antpath.plan(GridMap(np.zeros((1, 2), dtype=bool)), algorithm="mmas", seed=0, ants=2, iterations=15,
                         p_best=0.5)
@@ -434,3 +443,16 @@ def test_a_fresh_schedule_asked_late_without_a_trigger_gives_rho0():
     from antpath.aco.rules import AdaptiveEvaporation
 
     assert AdaptiveEvaporation(0.6, 2, 4, 6, 3, 3).rho(5, stagnant=0, worse=False) == 0.6
+
+
+def test_acs_tau0_on_adjacent_cells_uses_their_distance_1():
+    pair = antpath.plan(GridMap(np.zeros((1, 2), dtype=bool)), algorithm="acs", seed=0, ants=1, iterations=1)
+    assert pair.pheromone[0, 0] == pytest.approx(10.0 / (2 * 1.0), rel=1e-12)  # Q / (n_free * 1): north, never walked
+
+
+def test_directional_factor_is_a_float_for_a_number_and_an_array_for_an_array():
+    from antpath.aco.heuristic import directional_factor
+
+    assert type(directional_factor(90.0)) is float and directional_factor(90) == 4.0
+    phi = directional_factor(np.array([90.0, 180.0, 0.0]))
+    assert isinstance(phi, np.ndarray) and phi.tolist() == [4.0, 2.0, 360.0 / 1e-3]

@@ -47,6 +47,8 @@ WALLED = GridMap(np.array([[0, 0, 0], [0, 1, 0], [0, 0, 0]], dtype=bool))
     ([(0, 0), (0, 1), (0, 2)], {"claimed_length": 2.0}, None),
     ([(0, 0), (0, 1), (0, 2)], {"claimed_length": 2.5}, "claimed length 2.5 but the path measures 2.0"),
     ([(0, 0), (0, 1), (0, 2)], {"claimed_length": 2.0 + 1e-12}, None),  # within rounding
+    ([(0, 0), (0, 1), (0, 2)], {"claimed_length": 2.0 + 1.5e-9}, None),  # tolerance 1e-9 x the length
+    ([(0, 0), (1, 0), (2, 0)], {}, "the path ends at (2, 0), not at the goal (0, 2)"),
 ])
 def test_validate_path_names_the_first_violation(path, kwargs, message):
     assert validate_path(WALLED, path, (0, 0), (0, 2), **kwargs) == message
@@ -200,3 +202,29 @@ def test_a_radius_under_one_cell_warns_that_it_grows_nothing():
         warnings.simplefilter("error")
         assert empty.inflate(0.5).blocked.sum() == 0  # nothing to grow: no warning
         assert g.inflate(0).blocked.sum() == 1 and g.inflate(1).blocked.sum() == 5
+
+
+def test_a_one_cell_claim_is_held_to_1e9():
+    path = [(0, 0), (0, 1)]
+    assert validate_path(OPEN, path, (0, 0), (0, 1), claimed_length=1.0 + 0.5e-9) is None
+    assert validate_path(OPEN, path, (0, 0), (0, 1), claimed_length=1.0 + 1.5e-9).startswith("claimed length")
+
+
+def test_inflated_copies_keep_the_declared_flag_and_the_unknown_mask():
+    unknown = np.zeros((5, 5), dtype=bool)
+    unknown[0] = True
+    g = GridMap(np.pad([[1]], 2).astype(bool), unknown=unknown)
+    assert unknown.flags.writeable  # the caller's mask is copied, not frozen
+    grown = g.inflate(1)
+    assert grown.resolution_declared is False and np.array_equal(grown.unknown, unknown)
+    assert GridMap(g.blocked, resolution=0.1).inflate(1).resolution_declared is True
+
+
+def test_the_under_one_cell_warning_points_at_the_caller():
+    from antpath.errors import AntpathWarning
+
+    with pytest.warns(AntpathWarning) as caught:
+        GridMap(np.pad([[1]], 2).astype(bool)).inflate(0.9)
+    assert str(caught[0].message) == ("a robot radius of 0.9 cells (under one cell) grows no obstacle: cells are "
+                                      "blocked whole; give at least 1 cell (or a finer --resolution)")
+    assert caught[0].filename == __file__
