@@ -115,7 +115,8 @@ def measure(label: str, grid: antpath.GridMap, keepout, radius_m: float, args: a
     sweepable_m2 = int(r.sweepable.sum()) * grid.resolution**2
     tool_m = r.parameters.get("tool_width_m", 2 * radius_m)
     return dict(
-        row, coverage=r.coverage, coverage_free=r.coverage_free, outside=int(bad.sum()),
+        row, rooms=r.counts["rooms"], cells=r.counts["cells"], coverage=r.coverage, coverage_free=r.coverage_free,
+        outside=int(bad.sum()),
         problems=len(problems), overlap=r.overlap, length_m=r.length_m,
         length_ratio=r.length_m / (sweepable_m2 / tool_m) if sweepable_m2 else float("nan"),
         execution_s=r.execution_s, order=r.order, order_cost=r.order_cost, yardstick_cost=r.yardstick_cost,
