@@ -174,9 +174,12 @@ def ablation(n_plans: int) -> None:
         plan = generate_floorplan(seed, keepout=seed % 2 == 1)
         r = cover(plan.grid, robot_radius_m=ABLATION_RADIUS_M, keepout=plan.keepout, order="nn2opt",
                   yardstick=False)
-        yard = sum(solve(inst, "yardstick").cost for inst in r.instances)
+        ys = [solve(inst, "yardstick") for inst in r.instances]
+        yard = sum(y.cost for y in ys)
         plans.append((r.instances, yard, sum(solve(inst, "nn2opt").cost for inst in r.instances)))
-        print(f"  generated seed {seed}: {len(r.instances)} rooms, yardstick {yard:.2f} m", file=sys.stderr, flush=True)
+        exact = sum(y.optimal for y in ys)
+        print(f"  generated seed {seed}: {len(r.instances)} rooms, {r.counts['cells']} cells, yardstick {yard:.2f} m "
+              f"(proven optimal in {exact} of {len(ys)} rooms)", file=sys.stderr, flush=True)
     print(f"| colony (r = {ABLATION_RADIUS_M:g} m, {n_plans} generated plans x {len(ABLATION_SEEDS)} seeds) "
           "| median gap to yardstick | worst gap | median gap to nn2opt | pairs <= yardstick "
           "| pairs <= nn2opt | colony s per plan |")
