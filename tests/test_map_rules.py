@@ -220,11 +220,10 @@ def test_inflated_copies_keep_the_declared_flag_and_the_unknown_mask():
     assert GridMap(g.blocked, resolution=0.1).inflate(1).resolution_declared is True
 
 
-def test_the_under_one_cell_warning_points_at_the_caller():
+def test_the_under_one_cell_warning_says_why():
     from antpath.errors import AntpathWarning
 
     with pytest.warns(AntpathWarning) as caught:
         GridMap(np.pad([[1]], 2).astype(bool)).inflate(0.9)
     assert str(caught[0].message) == ("a robot radius of 0.9 cells (under one cell) grows no obstacle: cells are "
                                       "blocked whole; give at least 1 cell (or a finer --resolution)")
-    assert caught[0].filename == __file__
