@@ -227,3 +227,12 @@ def test_the_under_one_cell_warning_says_why():
         GridMap(np.pad([[1]], 2).astype(bool)).inflate(0.9)
     assert str(caught[0].message) == ("a robot radius of 0.9 cells (under one cell) grows no obstacle: cells are "
                                       "blocked whole; give at least 1 cell (or a finer --resolution)")
+
+
+def test_numbers_too_large_for_a_float_are_refused_by_name():
+    cells = np.zeros((2, 2), dtype=bool)
+    with pytest.raises(antpath.InvalidParameter, match="resolution must be a number, got 1000"):
+        GridMap(cells, resolution=10**400)
+    # a metric radius that overflows once divided by a tiny resolution
+    with pytest.raises(antpath.InvalidParameter, match="robot radius must be a non-negative number, got inf"):
+        GridMap(np.pad([[1]], 1).astype(bool), resolution=1e-300).inflate(robot_radius_m=1e300)
