@@ -18,6 +18,23 @@ from typing import Any
 from .grid import Cell
 
 
+def json_ready(x: Any) -> Any:
+    """``x`` with inf and nan as None and numpy scalars as Python numbers, through dicts and lists.
+
+    >>> json_ready({"gap": float("inf"), "n": [1.5, float("nan")]})
+    {'gap': None, 'n': [1.5, None]}
+    """
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: json_ready(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [json_ready(v) for v in x]
+    if hasattr(x, "item") and not isinstance(x, (str, bytes)):  # numpy scalar
+        return json_ready(x.item())
+    return x
+
+
 @dataclass
 class PlanResult:
     """A planned path and how it was found.
@@ -64,17 +81,6 @@ class PlanResult:
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict (inf and nan become None)."""
 
-        def clean(x: Any) -> Any:
-            if isinstance(x, float) and not math.isfinite(x):
-                return None
-            if isinstance(x, dict):
-                return {k: clean(v) for k, v in x.items()}
-            if isinstance(x, (list, tuple)):
-                return [clean(v) for v in x]
-            if hasattr(x, "item") and not isinstance(x, (str, bytes)):  # numpy scalar
-                return clean(x.item())
-            return x
-
         out: dict[str, Any] = {
             "algorithm": self.algorithm,
             "found": self.found,
@@ -98,4 +104,4 @@ class PlanResult:
             out["first_best_iteration"] = self.first_best_iteration
         if self.history is not None:
             out["history"] = self.history
-        return clean(out)
+        return json_ready(out)

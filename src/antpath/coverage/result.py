@@ -16,11 +16,12 @@ Examples
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+
+from ..result import json_ready
 
 
 @dataclass(frozen=True)
@@ -89,17 +90,6 @@ class CoverResult:
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready dict (inf and nan become None; masks left out)."""
 
-        def clean(x: Any) -> Any:
-            if isinstance(x, float) and not math.isfinite(x):
-                return None
-            if isinstance(x, dict):
-                return {k: clean(v) for k, v in x.items()}
-            if isinstance(x, (list, tuple)):
-                return [clean(v) for v in x]
-            if hasattr(x, "item") and not isinstance(x, (str, bytes)):
-                return clean(x.item())
-            return x
-
         out = {
             "path": np.asarray(self.path, dtype=np.int64).reshape(-1, 2).tolist(),
             "segments": [{"kind": s.kind, "start": s.start, "end": s.end} for s in self.segments],
@@ -129,4 +119,4 @@ class CoverResult:
         }
         if self.history is not None:
             out["history"] = self.history
-        return clean(out)
+        return json_ready(out)
