@@ -114,8 +114,11 @@ def test_grid_fields_are_normalised_and_the_caller_array_is_copied():
             GridMap(cells, resolution=bad)
     with pytest.raises(antpath.InvalidParameter, match="robot radius must be a number, got 'x'"):
         g.inflate("x")
-    with pytest.raises(antpath.InvalidParameter, match="give the robot radius either in cells"):
-        g.inflate(1, robot_radius_m=1)
+    for both in ((1, 1), (None, None)):
+        with pytest.raises(antpath.InvalidParameter) as err:
+            g.inflate(both[0], robot_radius_m=both[1])
+        assert str(err.value) == ("give the robot radius either in cells (robot_radius) or in metres (robot_radius_m), "
+                                  "not both")
 
 
 def test_inflated_and_cached_maps_keep_their_name_and_stay_read_only():
