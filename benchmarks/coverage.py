@@ -64,6 +64,7 @@ TARGETS = dict(coverage=0.99, overlap=1.3, length_ratio=1.25)
 ABLATION = (
     ("defaults", {}),
     ("adaptive_rho on", dict(adaptive_rho=True)),
+    ("beta 3 (the default until measured here)", dict(beta=3.0)),
     ("high_quality off", dict(high_quality=False)),
     ("weakening off", dict(weakening=False)),
     ("local_search off", dict(local_search=False)),

@@ -76,7 +76,7 @@ class ColonyParams:
     ants: int = 20
     iterations: int = 100
     alpha: float = 1.0
-    beta: float = 3.0
+    beta: float = 1.0  # 3 is as good on random instances, 1 better on coverage plans (benchmarks/coverage.py --ablation)
     rho: float = 0.2  # fixed rho, or rho0 of formula 6
     q0: float = 0.0
     q: float = 1.0
