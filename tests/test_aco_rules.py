@@ -402,9 +402,10 @@ def test_a_walk_that_arrives_on_its_last_allowed_step_is_kept_whole(preset):
 def test_kernels_load_once_and_say_how_long_it_took(monkeypatch):
     import time
 
+    from antpath import warmup
     from antpath.aco import colony
 
-    monkeypatch.setattr(colony, "_compiled", False)
+    monkeypatch.setattr(warmup, "WARM", set())
     t0 = time.perf_counter()
     first = colony.ensure_compiled()
     assert 0 < first <= time.perf_counter() - t0

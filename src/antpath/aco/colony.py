@@ -30,6 +30,7 @@ from ..grid import Cell, GridMap
 from ..memory import budget_share, gib, require
 from ..metrics import count_turns, octile, path_length
 from ..result import PlanResult
+from ..warmup import warm_once
 from . import kernel
 from .config import ColonyConfig
 from .pheromone import Pheromone
@@ -51,15 +52,13 @@ BYTES_PER_CELL = 850
 #: bytes per walk slot: cell (int32) and move (int8), for every ant
 BYTES_PER_WALK_SLOT = 5
 
-_compiled = False
-
-
 def ensure_compiled() -> float:
     """Load (or compile) the kernels once per process; return the seconds it took."""
-    global _compiled
-    if _compiled:
-        return 0.0
-    t0 = time.perf_counter()
+    return warm_once(__name__, _warm)
+
+
+def _warm() -> None:
+    """The warm-up: each kernel once on a tiny problem."""
     # pragma: no mutate start (a warm-up: what it runs changes only when the kernels compile, see docs/mutation.md)
     grid = GridMap(np.zeros((1, 2), dtype=bool))
     preset = ColonyConfig(ants=1, iterations=2, backtrack=True, q0=0.5, local_xi=0.1)
@@ -67,8 +66,6 @@ def ensure_compiled() -> float:
         for deposit in ("all", "acs"):
             _run(grid, (0, 0), (0, 1), preset.with_overrides(alpha=alpha, deposit=deposit), 1, {})
     # pragma: no mutate end
-    _compiled = True
-    return time.perf_counter() - t0
 
 
 def seed_state(seed: int) -> np.ndarray:

@@ -31,6 +31,7 @@ from scipy import ndimage
 
 from ..errors import InvalidParameter
 from ..grid import GridMap
+from ..warmup import warm_once
 from . import order as _order_pkg  # noqa: F401  (the package must import before its modules)
 from .assemble import PathBuilder, RoomSweep, bad_steps
 from .decomposition import boustrophedon
@@ -166,9 +167,6 @@ def _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clo
     )
 
 
-_COMPILED = False
-
-
 def ensure_compiled() -> float:
     """Compile (or load from numba's cache) the transit and evaluator kernels; seconds it took.
 
@@ -184,16 +182,15 @@ def ensure_compiled() -> float:
     >>> ensure_compiled() >= 0.0
     True
     """
-    global _COMPILED
-    if _COMPILED:
-        return 0.0
-    t0 = time.perf_counter()
+    return warm_once(__name__, _warm)
+
+
+def _warm() -> None:
+    """The warm-up: each kernel once on a tiny problem."""
     graph = MaskGraph(np.ones((2, 2), bool))
     graph.distances([(0, 0)], [(1, 1)])
     graph.path((0, 0), (1, 1))
     evaluate(np.array([[0, 0], [1, 1]]), radius=1.0, sweepable=np.ones((2, 2), bool), free=np.ones((2, 2), bool))
-    _COMPILED = True
-    return time.perf_counter() - t0
 
 
 def _check(order, sweep_angle, speed, turn_speed) -> tuple[int, ...]:

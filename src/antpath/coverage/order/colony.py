@@ -50,6 +50,7 @@ from ...aco.colony import seed_state
 from ...aco.rules import AdaptiveEvaporation, FixedEvaporation, HighQualityDeposit
 from ...errors import InvalidParameter
 from ...memory import gib, require
+from ...warmup import warm_once
 from . import kernel
 from .instance import GTSPInstance, OrderResult
 from .nn2opt import LocalSearch, nearest_neighbour
@@ -324,9 +325,6 @@ def solve_aco(instance: GTSPInstance, seed: int | None = None, **params) -> Orde
                        compile_seconds=compile_seconds, history=history, parameters=asdict(p))
 
 
-_compiled = False
-
-
 def ensure_compiled() -> float:
     """Load (or compile) the colony's and the local search's kernels once; return the seconds.
 
@@ -340,10 +338,11 @@ def ensure_compiled() -> float:
     >>> ensure_compiled() >= 0.0
     True
     """
-    global _compiled
-    if _compiled:
-        return 0.0
-    t0 = time.perf_counter()
+    return warm_once(__name__, _warm)
+
+
+def _warm() -> None:
+    """The warm-up: each kernel once on a tiny problem."""
     ensure_nn2opt_compiled()
     inst = GTSPInstance(cost=np.ones((3, 3)), cluster=np.array([0, 1, 2]))
     for alpha, q0 in ((1.0, 0.0), (2.0, 0.5)):
@@ -352,5 +351,3 @@ def ensure_compiled() -> float:
         run.update(1, run.construct())
         run.p = make_params(ants=2, iterations=2, high_quality=False)
         run.update(2, run.construct())
-    _compiled = True
-    return time.perf_counter() - t0

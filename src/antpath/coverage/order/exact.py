@@ -29,6 +29,7 @@ import numpy as np
 from numba import njit
 
 from ...errors import InstanceTooLarge, NoPath
+from ...warmup import warm_once
 from .instance import GTSPInstance, OrderResult
 from .nn2opt import cluster_arrays
 
@@ -177,9 +178,6 @@ def solve_exact(instance: GTSPInstance, max_clusters: int = MAX_CLUSTERS) -> Ord
                        compile_seconds=compile_seconds, optimal=True, parameters={"max_clusters": max_clusters})
 
 
-_compiled = False
-
-
 def ensure_compiled() -> float:
     """Load (or compile) the kernels once per process; return the seconds it took.
 
@@ -193,14 +191,13 @@ def ensure_compiled() -> float:
     >>> ensure_compiled() >= 0.0
     True
     """
-    global _compiled
-    if _compiled:
-        return 0.0
-    t0 = time.perf_counter()
+    return warm_once(__name__, _warm)
+
+
+def _warm() -> None:
+    """The warm-up: each kernel once on a tiny problem."""
     inst = GTSPInstance(cost=np.ones((3, 3)), cluster=np.array([0, 1, 2]))
     offsets, nodes = cluster_arrays(inst)
     dp = np.full((4, 3), np.inf)
     _held_karp_table(inst.cost, offsets, nodes, inst.cluster, dp)
     _held_karp_tour(inst.cost, offsets, nodes, inst.cluster, dp, np.zeros(3, dtype=np.int64))
-    _compiled = True
-    return time.perf_counter() - t0

@@ -40,6 +40,7 @@ import time
 import numpy as np
 from numba import njit
 
+from ...warmup import warm_once
 from .instance import GTSPInstance, OrderResult
 
 #: smallest saving (metres) a move must bring to be applied
@@ -383,9 +384,6 @@ def solve_nn2opt(instance: GTSPInstance) -> OrderResult:
                        compile_seconds=compile_seconds, parameters={})
 
 
-_compiled = False
-
-
 def ensure_compiled() -> float:
     """Load (or compile) this module's kernels once per process; return the seconds it took.
 
@@ -399,13 +397,12 @@ def ensure_compiled() -> float:
     >>> ensure_compiled() >= 0.0
     True
     """
-    global _compiled
-    if _compiled:
-        return 0.0
-    t0 = time.perf_counter()
+    return warm_once(__name__, _warm)
+
+
+def _warm() -> None:
+    """The warm-up: each kernel once on a tiny problem."""
     c = np.array([[0.0, 1.0, 2.0, 2.0], [1.0, 0.0, 1.0, 3.0], [2.0, 1.0, 0.0, 1.0], [2.0, 3.0, 1.0, 0.0]])
     inst = GTSPInstance(cost=c, cluster=np.array([0, 1, 2, 3]))
     tour = np.array(nearest_neighbour(inst), dtype=np.int64)
     LocalSearch(inst).run(tour)
-    _compiled = True
-    return time.perf_counter() - t0
