@@ -48,6 +48,7 @@ import numpy as np
 from ..aco.presets import PRESETS
 from ..errors import CampaignError, InvalidParameter, OutputExists
 from ..grid import Cell, GridMap
+from ..io.bundled import shared_benchmarks
 from .campaign import (
     CampaignSummary,
     Progress,
@@ -82,10 +83,6 @@ SPACE: dict[str, tuple] = {
     "distance": ("categorical", ("goal", "step")),
     "evaporation": ("categorical", ("fixed", "adaptive")),
 }
-#: where the MovingAI problems are looked for: ../shared beside the working folder (the README's
-#: commands run from the repository root), else beside the source checkout (an editable install)
-_MAPF = Path("shared") / "benchmarks" / "movingai" / "mapf"
-_BENCHMARK_DIRS = (Path.cwd().parent / _MAPF, Path(__file__).resolve().parents[4] / _MAPF)
 _GENERATED_TRAIN = ("random:1:20:0.25", "random:2:25:0.25", "random:3:30:0.25", "random:4:30:0.3")
 _GENERATED_TEST = ("random:101:20:0.25", "random:102:25:0.25", "random:103:30:0.25", "random:104:30:0.3")
 _MOVINGAI_TRAIN = ("random-32-32-10-even-1.scen", "room-32-32-4-even-1.scen", "maze-32-32-2-even-1.scen")
@@ -121,7 +118,7 @@ def default_entries() -> tuple[list[str], list[str]]:
     Nothing: the MovingAI problems are left out when ../shared/benchmarks is absent.
     """
     train, test = list(_GENERATED_TRAIN), list(_GENERATED_TEST)
-    mapf = next((d for d in _BENCHMARK_DIRS if d.is_dir()), None)
+    mapf = shared_benchmarks("movingai", "mapf")
     if mapf is not None:
         train += [str(mapf / n) for n in _MOVINGAI_TRAIN if (mapf / n).is_file()]
         test += [str(mapf / n) for n in _MOVINGAI_TEST if (mapf / n).is_file()]
@@ -166,7 +163,7 @@ def scenario_problem(scen: str | os.PathLike) -> Problem:
 
     Examples
     --------
-    >>> p = scenario_problem(_BENCHMARK_DIRS[0] / "random-32-32-10-even-1.scen")  # doctest: +SKIP
+    >>> p = scenario_problem(shared_benchmarks("movingai", "mapf") / "random-32-32-10-even-1.scen")  # doctest: +SKIP
     >>> p.label  # doctest: +SKIP
     'random-32-32-10#22'
 

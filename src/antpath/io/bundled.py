@@ -30,3 +30,21 @@ def bundled_path(name: str) -> Path:
     if stem not in bundled_names():
         raise MapNotFound(f"no bundled map named {name!r}; bundled maps: {', '.join(bundled_names())}")
     return path
+
+
+def shared_benchmarks(*parts: str) -> Path | None:
+    """The third-party benchmark folder ``../shared/benchmarks/<parts>``, or None when absent.
+
+    Looked for beside the working folder first (the README's commands run from the
+    repository root, whatever kind of install), then beside the source checkout (an
+    editable install run from elsewhere). antpath never ships these maps; commands that
+    use them by default leave them out when they are not there.
+
+    >>> shared_benchmarks("no", "such", "folder") is None
+    True
+    """
+    for root in (Path.cwd().parent, Path(__file__).resolve().parents[4]):
+        folder = root.joinpath("shared", "benchmarks", *parts)
+        if folder.is_dir():
+            return folder
+    return None

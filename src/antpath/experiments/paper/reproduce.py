@@ -26,6 +26,7 @@ from ...aco.config import STAGE2_READINGS
 from ...aco.presets import PRESETS, TIACO_IMPROVEMENTS
 from ...errors import CampaignError, InvalidParameter
 from ...io import map_inputs
+from ...io.bundled import shared_benchmarks
 from ...outputs import check_output
 from ...result import PlanResult
 from ..campaign import CampaignSummary, RunSpec, announce, check_seeds, hold_folder, load_cached, plan_spec, read_rows, run_campaign
@@ -33,7 +34,7 @@ from ..rows import file_label
 from . import report
 
 #: the paper-equivalent public grids (the only ones whose optima equal the paper's)
-CLASSIC = Path(__file__).resolve().parents[5] / "shared" / "benchmarks" / "classic"
+CLASSIC = shared_benchmarks("classic") or Path("../shared/benchmarks/classic")
 YONLUX_MAPS = tuple(str(CLASSIC / n) for n in ("yonlux_MAP3_20.txt", "yonlux_30x30.txt"))
 QUICK_MAPS = ("demo20", "demo30")
 #: demo20 and demo30, and the two YonLux grids beside them when the folder is present
