@@ -99,7 +99,7 @@ def measure(label: str, grid: antpath.GridMap, keepout, radius_m: float, args: a
     try:
         t0 = time.perf_counter()
         r = cover(grid, robot_radius_m=radius_m, keepout=keepout, order=args.order, seed=args.seed,
-                  yardstick=not args.no_yardstick)
+                  yardstick=not args.no_yardstick, hooks=not args.no_hooks)
         wall = time.perf_counter() - t0
     except Exception as exc:  # a benchmark reports every map, also the one that fails
         traceback.print_exc(file=sys.stderr)
@@ -213,6 +213,7 @@ def main() -> None:
     parser.add_argument("--order", default="aco", help="ordering method (default aco, the pipeline's default)")
     parser.add_argument("--seed", type=int, default=0, help="the ordering's seed (default 0)")
     parser.add_argument("--no-yardstick", action="store_true", help="skip the yardstick (faster, no gap column)")
+    parser.add_argument("--no-hooks", action="store_true", help="plan without the hooks along walls (cover(hooks=False))")
     parser.add_argument("--jsonl", type=Path, help="also append one JSON object per row to this file")
     parser.add_argument("--figures", type=Path, metavar="DIR", help="also draw each plan to DIR/<map>_r<r>.png")
     parser.add_argument("--ablation", action="store_true",
