@@ -16,20 +16,10 @@ import statistics
 from pathlib import Path
 
 import antpath
+from antpath.experiments.sweep import parse_axis
+from antpath.io.bundled import shared_benchmarks
 
-CLASSIC = Path(__file__).resolve().parents[1].parent / "shared" / "benchmarks" / "classic"
-
-
-def parse_value(text: str):
-    lowered = text.lower()
-    if lowered in ("true", "false"):
-        return lowered == "true"
-    for kind in (int, float):
-        try:
-            return kind(text)
-        except ValueError:
-            pass
-    return text
+CLASSIC = shared_benchmarks("classic") or Path("../shared/benchmarks/classic")
 
 
 def main() -> None:
@@ -42,7 +32,8 @@ def main() -> None:
     parser.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                         help="a colony parameter for every run, e.g. --set backtrack=true")
     args = parser.parse_args()
-    overrides = {k: parse_value(v) for k, v in (item.split("=", 1) for item in args.set)}
+    # the colony's own parser: names (and the paper's aliases) and values typed and range-checked
+    overrides = {axis.field: axis.values[0] for axis in (parse_axis(item) for item in args.set)}
 
     print(f"{args.seeds} seeds (0-{args.seeds - 1}), Table 1 budget unless set: {overrides or 'defaults'}\n")
     print("| map | algorithm | exact optimum | seeds at optimum | median length | worst length "
@@ -65,4 +56,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except antpath.AntpathError as exc:  # a bad --set or map: one line, as the command prints it
+        raise SystemExit(f"quality.py: error: {exc}") from None
