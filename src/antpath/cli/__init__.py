@@ -45,6 +45,7 @@ from ..errors import (
     PlotWriteError,
     UsageError,
 )
+from ..experiments.rows import map_label
 from ..grid import Cell, GridMap
 from ..io import load_map, map_inputs
 from ..outputs import check_output, same_file
@@ -305,7 +306,7 @@ def _draw(args: argparse.Namespace, original: GridMap, results: list[PlanResult]
             save_path_figure(
                 grid, results, args.plot, start=start, goal=goal,
                 original=original if grid is not original else None,
-                suptitle=f"{args.map} ({grid.height}x{grid.width})",
+                suptitle=f"{map_label(args.map)} ({grid.height}x{grid.width})",
             )
         except OSError as exc:
             raise PlotWriteError(f"cannot write plot {args.plot}: {exc.strerror or exc}") from None

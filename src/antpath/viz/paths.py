@@ -40,10 +40,11 @@ _PANEL_INCHES = 4.0
 _MAX_DRAWN_RATIO = 8.0
 
 
-def _title(result: PlanResult) -> str:
+def _title(result: PlanResult, grid: GridMap) -> str:
     if not result.found:
         return f"{result.algorithm}: no path"
-    return f"{result.algorithm}: length {result.length:.4f}, {result.turns} turns"
+    metres = f" ({result.length * grid.resolution:.2f} m)" if grid.resolution_declared else ""
+    return f"{result.algorithm}: length {result.length:.4f}{metres}, {result.turns} turns"
 
 
 def map_layers(grid: GridMap, original: GridMap | None = None) -> np.ndarray:
@@ -198,7 +199,7 @@ def plot_path(
         # markers may sit on the map's edge: drawn whole, not clipped by the axes
         ax.plot(start[1], start[0], "o", color="tab:green", markersize=7, label="start", clip_on=False, zorder=3)
         ax.plot(goal[1], goal[0], "*", color="tab:red", markersize=11, label="goal", clip_on=False, zorder=3)
-    ax.set_title(_title(result) if title is None else title, fontsize=9)
+    ax.set_title(_title(result, grid) if title is None else title, fontsize=9)
     _metre_axes(ax, grid)
     if new if legend is None else legend:
         handles = legend_handles(layers)
@@ -271,7 +272,9 @@ def save_path_figure(
     for ax in axes[n:]:
         ax.set_axis_off()
     handles = legend_handles(map_layers(grid, original), with_path=any(r.path for r in results))
-    fig.legend(handles=handles, loc="outside lower center", ncol=len(handles), fontsize=8, frameon=False)
+    # as many legend entries per row as the figure is wide (about 1.7 inches each), so none is cut off
+    per_row = max(1, min(len(handles), int(panel_w * ncols / 1.7)))
+    fig.legend(handles=handles, loc="outside lower center", ncol=per_row, fontsize=8, frameon=False)
     if suptitle:
         fig.suptitle(suptitle, fontsize=10)
     fig.savefig(path, dpi=100, **figure_save_options(path))  # the mark antpath.outputs looks for
