@@ -34,7 +34,7 @@ def test_open_room_plan_by_hand(check_cover):
     assert r.counts["rooms"] == 1 and r.counts["cells"] == 1
     assert r.path[0].tolist() == r.path[-1].tolist() == [5, 5]
     kinds = {s.kind for s in r.segments}
-    assert kinds <= {"lane", "transit"} and "lane" in kinds
+    assert kinds <= {"lane", "transit", "edge"} and {"lane", "edge"} <= kinds  # walls first, then lanes
     assert math.isclose(r.length_m, sum(np.hypot(*np.diff(r.path, axis=0).T)))
 
 
@@ -44,7 +44,10 @@ def test_house_every_order(order, check_cover):
     assert r.coverage >= 0.99
     assert r.counts["rooms"] == 2
     assert r.order_cost is not None and r.yardstick_cost is not None
-    assert r.order_cost >= r.yardstick_cost - 1e-6 or order == "best"
+    # both are what the robot drives: the plan's execution time, and that of the yardstick's plan
+    assert r.order_cost == pytest.approx(r.execution_s)
+    if order == "yardstick":
+        assert r.yardstick_cost == pytest.approx(r.order_cost)
     assert set(STAGES) <= set(r.stage_seconds)
     assert r.seconds > 0
 
@@ -61,14 +64,14 @@ def test_options_edges_angles_keepout(check_cover):
     grid = house()
     keep = np.zeros(grid.shape, bool)
     keep[30:40, 5:20] = True
-    for kw in (dict(edges=True), dict(sweep_angle=0), dict(sweep_angle=90), dict(keepout=keep),
-               dict(rooms="none"), dict(tool_width_m=0.2, lane_overlap=0.0)):
+    for kw in (dict(edges=False), dict(sweep_angle=0), dict(sweep_angle=90), dict(keepout=keep),
+               dict(rooms="none"), dict(tool_width_m=0.2, lane_overlap_m=0.05)):
         r = check_cover(cover(grid, (10, 10), robot_radius_m=0.15, order="nn2opt", **kw))
-        assert r.coverage >= 0.99, kw
+        # lanes alone leave the strips beside walls to the mop-up, which skips spots of one cell
+        assert r.coverage >= (0.99 if kw.get("edges", True) else 0.97), kw
         if "keepout" in kw:
             assert not r.covered[keep].any() and not r.sweepable[keep].any()
-        if "edges" in kw:
-            assert any(s.kind == "edge" for s in r.segments)
+        assert any(s.kind == "edge" for s in r.segments) == kw.get("edges", True)
     assert cover(grid, (10, 10), robot_radius_m=0.15, sweep_angle=0, order="nn2opt").parameters["room_angles"] == [0, 0]
 
 
@@ -93,7 +96,7 @@ def test_bad_input():
     with pytest.raises(StartNotReachable):
         cover(house(), (0, 0), robot_radius_m=0.15)
     with pytest.raises(InvalidParameter):
-        cover(house(), order="greedy")
+        cover(house(), order="bogus")
     with pytest.raises(InvalidParameter):
         cover(house(), sweep_angle=45)
     with pytest.raises(InvalidParameter):
@@ -195,14 +198,20 @@ def test_random_maps_give_valid_paths(seed, radius, edges):
     except NothingAdmissible:
         return
     assert validate_cover_path(r.path, r.reachable, r.start) == []
-    # random noise is the hardest case for lanes; real plans stay above 99.7 % (docs/coverage.md)
-    assert r.coverage >= 0.95
+    # random noise is the hardest case: every few cells a spot of one cell that the mop-up skips
+    # (antpath.coverage.mopup.MIN_CELLS); real plans stay above 99 % (benchmarks/coverage.py)
+    assert r.coverage >= 0.85
 
 
-def test_without_hooks_the_path_is_shorter_and_turns_less(check_cover):
-    with_hooks = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order="nn2opt", yardstick=False))
-    without = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order="nn2opt", yardstick=False,
-                                hooks=False))
-    assert without.length_m < with_hooks.length_m
-    assert without.total_rotation_rad < with_hooks.total_rotation_rad
-    assert without.coverage <= with_hooks.coverage and without.parameters["hooks"] is False
+def test_walls_first_beats_lanes_alone_on_time(check_cover):
+    walls = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order="nn2opt", yardstick=False))
+    lanes = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order="nn2opt", yardstick=False, edges=False))
+    assert walls.execution_s < lanes.execution_s
+    assert walls.parameters["edges"] is True and lanes.parameters["edges"] is False
+    assert not any(s.kind == "edge" for s in lanes.segments)
+
+
+def test_greedy_order_is_no_better_than_the_colony(check_cover):
+    greedy = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order="greedy", yardstick=False))
+    colony = check_cover(cover(house(), (10, 10), robot_radius_m=0.15, order="aco", seed=1, yardstick=False))
+    assert greedy.order == "greedy" and colony.execution_s <= greedy.execution_s + 1e-6

@@ -59,10 +59,10 @@ exit codes:
 examples:
   antpath cover ../shared/benchmarks/floorplans/aws_small_house/map.yaml --plot house.png
   antpath cover house.yaml --robot-radius-m 0.3 --order all
-  antpath cover depot.yaml --keepout depot_keepout.yaml --edges --json
+  antpath cover depot.yaml --keepout depot_keepout.yaml --json
   antpath cover house.yaml --start-m 0.5,1.0 --poses house_path.yaml --animate house.gif"""
 
-ORDERS = ("aco", "nn2opt", "yardstick", "best", "all")
+ORDERS = ("aco", "nn2opt", "yardstick", "best", "greedy", "all")
 
 
 def parse_pair(text: str | None, option: str, kind=int) -> tuple | None:
@@ -117,12 +117,14 @@ def add_parser(subparsers: Any) -> None:
                    help="lane direction per room: auto (default), 0 (along x) or 90 (along y)")
     p.add_argument("--max-room-m2", type=float, default=60.0, metavar="A",
                    help="rooms above A m^2 are cleaned zone by zone (default 60)")
-    p.add_argument("--no-hooks", action="store_true",
-                   help="skip the hooks along walls across the lanes: about half the turning, ~2 %% less coverage")
-    p.add_argument("--edges", action="store_true", help="drive each room's perimeter before its lanes")
+    p.add_argument("--no-edges", action="store_true",
+                   help="no wall passes: lanes alone, the strips beside walls left to the mop-up (a baseline)")
+    p.add_argument("--edges", action="store_true", help=argparse.SUPPRESS)  # walls first is the default now
     p.add_argument("--order", default="aco", choices=ORDERS, help="ordering method (default aco)")
     p.add_argument("--seed", type=int, metavar="S", help="random seed of the colony")
-    p.add_argument("--lane-overlap", type=float, default=0.1, metavar="F", help="fraction of the swath lanes share (0.1)")
+    p.add_argument("--lane-overlap-m", type=float, default=0.0, metavar="M",
+                   help="metres by which neighbouring lanes overlap (default 0: a tool width apart; the raster "
+                        "already shares one cell column between them)")
     p.add_argument("--speed-mps", type=float, default=0.3, metavar="V", help="driving speed for the execution time (0.3)")
     p.add_argument("--turn-speed-radps", type=float, default=0.52, metavar="W", help="turning speed (0.52 rad/s)")
     p.add_argument("--no-yardstick", action="store_true", help="skip the yardstick solve (faster)")
@@ -164,9 +166,9 @@ def run(args: argparse.Namespace) -> int:
     options = dict(robot_radius_m=radius_m, robot_radius=args.robot_radius, tool_width_m=args.tool_width_m,
                    keepout=args.keepout, rooms=args.rooms,
                    sweep_angle=args.sweep_angle if args.sweep_angle == "auto" else int(args.sweep_angle),
-                   edges=args.edges, seed=args.seed, lane_overlap=args.lane_overlap, speed_mps=args.speed_mps,
+                   edges=not args.no_edges, seed=args.seed, lane_overlap_m=args.lane_overlap_m, speed_mps=args.speed_mps,
                    turn_speed_radps=args.turn_speed_radps, yardstick=not args.no_yardstick,
-                   max_room_m2=args.max_room_m2, hooks=not args.no_hooks)
+                   max_room_m2=args.max_room_m2)
     orders = ("aco", "nn2opt", "yardstick") if args.order == "all" else (args.order,)
     results = [cover(grid, start, order=o, **options) for o in orders]
     if args.json:

@@ -1,8 +1,7 @@
-"""Assembly: rooms' sweeps in map coordinates, and the final path with its segments.
+"""Assembly: the final path with its segments.
 
-A :class:`RoomSweep` is one room's lanes in its lane frame plus where that frame sits on
-the map; :class:`PathBuilder` strings sweeps, hooks and transits into one 8-connected
-path, sharing the joint point of consecutive pieces and labelling index ranges.
+:class:`PathBuilder` strings wall passes, lanes and transits into one 8-connected path,
+sharing the joint point of consecutive pieces and labelling index ranges.
 
 Examples
 --------
@@ -16,50 +15,9 @@ Examples
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
-from .lanes import VARIANTS, CellLanes, entry_exit, sweep_path
 from .result import Segment
-
-
-@dataclass(frozen=True, eq=False)
-class RoomSweep:
-    """One room's cells and lanes; ``offset`` is the map cell of the crop's (0, 0)."""
-
-    room: int
-    offset: tuple[int, int]
-    transposed: bool
-    lanes: list[CellLanes]
-    mask: np.ndarray  # the room's cells in the crop (map orientation)
-    angle: int  # 0 (lanes along x, rows) or 90 (along y, columns)
-
-    def to_map(self, points) -> np.ndarray:
-        """Lane-frame cells to map cells."""
-        pts = np.asarray(points, np.int64).reshape(-1, 2)
-        if self.transposed:
-            pts = pts[:, ::-1]
-        return pts + np.array(self.offset)
-
-    def ends(self) -> tuple[np.ndarray, np.ndarray]:
-        """Entry and exit map cells of every variant, cell-major: row ``4 i + v``."""
-        entries, exits = [], []
-        for lanes in self.lanes:
-            for v in VARIANTS:
-                a, b = entry_exit(lanes, v)
-                entries.append(a)
-                exits.append(b)
-        return self.to_map(entries), self.to_map(exits)
-
-    def sweep(self, cell: int, variant: int) -> tuple[np.ndarray, list[tuple[str, int, int]]]:
-        """Map-cell path and pieces of one cell swept one way."""
-        pts, pieces = sweep_path(self.lanes[cell], VARIANTS[variant])
-        return self.to_map(pts), pieces
-
-    @property
-    def n_lanes(self) -> int:
-        return sum(cl.n_lanes for cl in self.lanes)
 
 
 class PathBuilder:
@@ -100,6 +58,20 @@ class PathBuilder:
 
     def path(self) -> np.ndarray:
         return np.concatenate(self._parts) if self._parts else np.zeros((0, 2), np.int64)
+
+    @property
+    def n_points(self) -> int:
+        return self._n
+
+    def tail(self, k: int) -> np.ndarray:
+        """The last ``k`` points of the path so far."""
+        out, need = [], k
+        for part in reversed(self._parts):
+            if need <= 0:
+                break
+            out.append(part[-need:])
+            need -= len(out[-1])
+        return np.concatenate(out[::-1]) if out else np.zeros((0, 2), np.int64)
 
 
 def bad_steps(points: np.ndarray, reachable: np.ndarray) -> np.ndarray:

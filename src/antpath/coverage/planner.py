@@ -21,31 +21,29 @@ Examples
 
 from __future__ import annotations
 
-import itertools
 import math
 import time
 from contextlib import contextmanager
 
 import numpy as np
-from scipy import ndimage
 
 from ..errors import InvalidParameter
 from ..grid import GridMap
 from ..warmup import warm_once
-from . import order as _order_pkg  # noqa: F401  (the package must import before its modules)
-from .assemble import PathBuilder, RoomSweep, bad_steps
-from .decomposition import boustrophedon
-from .edges import perimeter
-from .evaluate import evaluate, footprint_passes, path_length_cells, rotations
-from .lanes import VARIANTS, lane_spacing, place_lanes, sweep_path
-from .order.instance import GTSPInstance, OrderResult
+from .evaluate import evaluate, path_length_cells
+from .lanes import lane_spacing
+from .order.instance import OrderResult
+from .order.nn2opt import nearest_neighbour
+from .pipeline import Chain, RoomProblem, anchor, room_tour, solve, tour_distances
 from .result import CoverResult
 from .rooms import MAX_ROOM_M2, segment_rooms
 from .space import configuration_space
+from .sweeps import Timer, room_tasks
 from .transit import MaskGraph
 
-STAGES = ("space", "rooms", "decomposition", "lanes", "cost_matrix", "ordering", "assembly", "evaluation")
-ORDERS = ("aco", "nn2opt", "yardstick", "best")
+STAGES = ("space", "rooms", "walls", "decomposition", "lanes", "cost_matrix", "ordering", "assembly", "mopup",
+          "evaluation")
+ORDERS = ("aco", "nn2opt", "yardstick", "best", "greedy")
 
 
 class _Clock:
@@ -62,10 +60,10 @@ class _Clock:
 
 
 def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, tool_width_m=None,
-          tool_width=None, keepout=None, rooms="auto", sweep_angle="auto", edges: bool = False,
-          order: str = "aco", seed: int | None = None, lane_overlap: float = 0.1, speed_mps: float = 0.3,
+          tool_width=None, keepout=None, rooms="auto", sweep_angle="auto", edges: bool = True,
+          order: str = "aco", seed: int | None = None, lane_overlap_m: float = 0.0, speed_mps: float = 0.3,
           turn_speed_radps: float = 0.52, yardstick: bool = True, max_room_m2: float | None = MAX_ROOM_M2,
-          hooks: bool = True, **order_parameters) -> CoverResult:
+          mopup: bool = True, **order_parameters) -> CoverResult:
     """Plan a cleaning path over every reachable cell of ``grid``, from the dock and back.
 
     Parameters
@@ -82,19 +80,21 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     sweep_angle : "auto", 0 or 90
         Lanes along x (0) or y (90); ``auto``: per room, the one quicker to sweep.
     edges : bool
-        Perimeter pass around each room first.
-    order : "aco", "nn2opt", "yardstick" or "best"
-        Ordering method; ``best`` keeps the cheapest of the three per room.
+        Walls first (default): one pass along every wall and piece of furniture of each room
+        before its lanes; False: lanes alone, the strips beside walls left to the mop-up.
+    order : "aco", "nn2opt", "yardstick", "best" or "greedy"
+        Ordering method; ``best`` keeps the cheapest of the first three per room, ``greedy``
+        is plain nearest neighbour (a baseline).
     seed : int, optional
-    lane_overlap : float
-        Fraction of the tool's swath shared by neighbouring lanes (default 0.1).
+    lane_overlap_m : float
+        Metres by which neighbouring lanes overlap (default 0: lanes a tool width apart; the
+        raster already shares one cell column between them, see :mod:`.lanes`).
     speed_mps, turn_speed_radps : float
         Speeds of the execution time.
     max_room_m2 : float or None
         Rooms above this area are cleaned zone by zone (default 60 m^2; None: never).
-    hooks : bool
-        Walk the wall strips the joins leave (default); False: about half the turning and
-        about 2 % less coverage (docs/coverage.md).
+    mopup : bool
+        Visit what the wall passes and lanes left unswept (default).
     yardstick : bool
         Solve every instance with the yardstick too (``yardstick_cost``; its time is
         ``stage_seconds["yardstick"]``, outside ``seconds``).
@@ -127,33 +127,56 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
                                     tool_width=tool_width, tool_width_m=tool_width_m, keepout=keepout)
     with clock("rooms"):
         labels = segment_rooms(space, rooms, max_room_m2=max_room_m2)
-    spacing = lane_spacing(space.radius, space.tool_width, lane_overlap)
-    sweeps, cell_labels = _sweeps(space, labels, angles, spacing, speed_mps, turn_speed_radps, clock, edges, hooks)
-    plan = _Plan(space, sweeps, order, seed, yardstick, edges, order_parameters, clock)
+    overlap_cells = _overlap_cells(lane_overlap_m, grid.resolution)
+    spacing = lane_spacing(space.tool_width, overlap_cells)
+    timer = Timer(grid.resolution, speed_mps, turn_speed_radps)
+    tasks = room_tasks(space, labels, angles, spacing, edges=edges, timer=timer, clock=clock)
+    plan = _Plan(space, tasks, timer, order, seed, yardstick, mopup, order_parameters, clock)
     plan.run()
     with clock("evaluation"):
-        path = plan.builder.path()
+        path = plan.chain.builder.path()
         m = evaluate(path, radius=space.radius, sweepable=space.sweepable, free=space.free,
                      resolution=grid.resolution, speed_mps=speed_mps, turn_speed_radps=turn_speed_radps)
     total = time.perf_counter() - t_start - plan.yardstick_seconds - plan.compile_seconds
-    options = dict(lane_spacing_cells=spacing, lane_overlap=lane_overlap,
+    cell_labels = _cell_labels(space, tasks)
+    options = dict(lane_spacing_cells=spacing, lane_spacing_m=spacing * grid.resolution, lane_overlap_m=lane_overlap_m,
                    rooms=rooms if isinstance(rooms, str) else "labels", sweep_angle=sweep_angle, edges=edges,
                    order=order, speed_mps=speed_mps, turn_speed_radps=turn_speed_radps, keepout=keepout is not None,
-                   yardstick=yardstick, max_room_m2=max_room_m2, hooks=hooks, **order_parameters)
+                   yardstick=yardstick, max_room_m2=max_room_m2, mopup=mopup, **order_parameters)
     return _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clock, seed)
+
+
+def _overlap_cells(lane_overlap_m, resolution: float) -> float:
+    ok = isinstance(lane_overlap_m, (int, float)) and not isinstance(lane_overlap_m, bool)
+    if not ok or not math.isfinite(lane_overlap_m) or lane_overlap_m < 0:
+        raise InvalidParameter(f"lane_overlap_m must be a number of metres >= 0, got {lane_overlap_m!r}")
+    return float(lane_overlap_m) / resolution
+
+
+def _cell_labels(space, tasks) -> np.ndarray:
+    """Decomposition cells of every room on the map (ids unique over the map)."""
+    out = np.zeros(space.shape, np.int64)
+    for room in tasks:
+        view = out[room.offset[0]:room.offset[0] + room.mask.shape[0], room.offset[1]:room.offset[1] + room.mask.shape[1]]
+        base = int(out.max())
+        lab = room.cell_labels
+        view[lab > 0] = lab[lab > 0] + base
+    return out
 
 
 def _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clock, seed) -> CoverResult:
     """The CoverResult of a finished plan (every figure, count, parameter and mask)."""
-    path, segments, sweeps = plan.builder.path(), plan.builder.segments, plan.sweeps
+    path, segments, rooms = plan.chain.builder.path(), plan.chain.builder.segments, plan.rooms
     transit = sum(path_length_cells(path[s.start:s.end + 1]) for s in segments if s.kind == "transit")
     stage = dict(clock.seconds, yardstick=plan.yardstick_seconds)
-    counts = dict(m.counts, reachable=int(space.reachable.sum()), rooms=len(sweeps),
-                  cells=sum(len(s.lanes) for s in sweeps), lanes=sum(s.n_lanes for s in sweeps),
-                  nodes=plan.nodes, points=len(path))
+    counts = dict(m.counts, reachable=int(space.reachable.sum()), rooms=len(rooms),
+                  cells=sum(1 for r in rooms for t in r.tasks if t.kind == "lane"),
+                  wall_passes=sum(1 for r in rooms for t in r.tasks if t.kind == "edge"),
+                  lanes=sum(r.n_lanes for r in rooms), nodes=plan.nodes, points=len(path),
+                  mopup_spots=plan.chain.mopup_spots)
     params = dict(robot_radius_cells=space.radius, robot_radius_m=space.radius * grid.resolution,
                   tool_width_cells=space.tool_width, tool_width_m=space.tool_width * grid.resolution,
-                  room_angles=[s.angle for s in sweeps], start_is_default=space.start_is_default, **options)
+                  room_angles=[r.angle for r in rooms], start_is_default=space.start_is_default, **options)
     return CoverResult(
         path=path, segments=segments, coverage=m.coverage, coverage_free=m.coverage_free, overlap=m.overlap,
         length_m=m.length_m, rotations_30=m.rotations_30, total_rotation_rad=m.total_rotation_rad,
@@ -208,298 +231,62 @@ def _check(order, sweep_angle, speed, turn_speed) -> tuple[int, ...]:
     raise InvalidParameter(f"sweep_angle must be 'auto', 0 or 90 (degrees), got {sweep_angle!r}")
 
 
-def _sweeps(space, labels, angles, spacing, speed, turn_speed, clock,
-            edges: bool = False, hooks: bool = True) -> tuple[list[RoomSweep], np.ndarray]:
-    """Decompose and lay lanes in every room, choosing the angle per room.
-
-    With ``edges`` the cells the perimeter pass will clean are left out of what hooks and
-    joins must reach, so the lanes do not trace those walls a second time.
-    """
-    out: list[RoomSweep] = []
-    cell_labels = np.zeros(space.shape, np.int64)
-    res = space.grid.resolution
-    for room, box in enumerate(ndimage.find_objects(labels), start=1):
-        if box is None:
-            continue
-        # a margin wide enough for the sweepable strip beyond the room's reachable cells
-        margin = math.floor(space.radius + 1e-9) + 1
-        box = tuple(slice(max(0, s.start - margin), min(n, s.stop + margin)) for s, n in zip(box, space.shape))
-        mask = labels[box] == room
-        reach = space.reachable[box]
-        sweepable = space.sweepable[box]
-        if edges:
-            sweepable = sweepable & ~(footprint_passes(perimeter(mask), mask.shape, space.radius) > 0)
-        best = None
-        for angle in angles:
-            transposed = angle == 0
-            with clock("decomposition"):
-                dec = boustrophedon(mask, transposed)
-            with clock("lanes"):
-                frame, strip = (reach.T, sweepable.T) if transposed else (reach, sweepable)
-                lanes = [place_lanes(c, frame, space.radius, spacing, strip, hooks) for c in dec.cells]
-                # estimated sweep time of the cells swept one way (lanes, joins and hooks):
-                # walls across the lanes cost hooks, so this prefers lanes along the long walls
-                estimate = 0.0
-                for cl in lanes:
-                    pts, _ = sweep_path(cl, VARIANTS[0])
-                    estimate += path_length_cells(pts) * res / speed + rotations(pts)[1] / turn_speed
-            if best is None or estimate < best[0] - 1e-9:
-                best = (estimate, RoomSweep(room, (box[0].start, box[1].start), transposed, lanes, mask, angle), dec)
-        _, sweep, dec = best
-        out.append(sweep)
-        view = cell_labels[box]
-        base = int(cell_labels.max())
-        view[dec.labels > 0] = dec.labels[dec.labels > 0] + base
-    return out, cell_labels
-
-
-def _anchor(sweep: RoomSweep) -> tuple[int, int]:
-    """The room cell nearest its centroid."""
-    rows, cols = np.nonzero(sweep.mask)
-    i = int(np.argmin((rows - rows.mean()) ** 2 + (cols - cols.mean()) ** 2))
-    return int(rows[i]) + sweep.offset[0], int(cols[i]) + sweep.offset[1]
-
-
-#: above this many reachable cells the room tour is planned on a coarser grid
-COARSE_TOUR_CELLS = 300_000
-
-
-def tour_distances(reachable: np.ndarray, anchors: list, full: MaskGraph) -> np.ndarray:
-    """Transit lengths (cells) between the dock and the rooms' anchors, for the room tour.
-
-    Exact on the reachable set; on maps with more than ``COARSE_TOUR_CELLS`` reachable cells,
-    on a grid ``f`` times coarser (a coarse cell is reachable when any of its cells is; 4-
-    adjacent cells stay connected), times ``f``: the room order only needs to be good, and
-    exact lengths from every anchor would search the whole map once per room.
-
-    Raises
-    ------
-    InvalidParameter
-        Never for anchors on reachable cells.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> reach = np.ones((4, 4), bool)
-    >>> tour_distances(reach, [(0, 0), (0, 3)], MaskGraph(reach)).tolist()
-    [[0.0, 3.0], [3.0, 0.0]]
-    """
-    n = int(reachable.sum())
-    if n <= COARSE_TOUR_CELLS:
-        return full.distances(anchors, anchors)
-    f = int(math.ceil(math.sqrt(n / (COARSE_TOUR_CELLS / 3))))
-    h, w = reachable.shape
-    padded = np.zeros((-(-h // f) * f, -(-w // f) * f), bool)
-    padded[:h, :w] = reachable
-    coarse = padded.reshape(padded.shape[0] // f, f, padded.shape[1] // f, f).any(axis=(1, 3))
-    cells = np.asarray(anchors, np.int64) // f
-    return MaskGraph(coarse).distances(cells, cells) * f
-
-
-def room_tour(cost: np.ndarray) -> list[int]:
-    """Rooms 1..k in visiting order from the dock (node 0) and back: exact up to 7 rooms, else
-    nearest neighbour then 2-opt.
-
-    Raises
-    ------
-    InvalidParameter
-        Never for a square matrix.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> pts = np.array([0, 3, 1, 2])       # the dock at 0, rooms at 3, 1 and 2 on a line
-    >>> room_tour(np.abs(pts[:, None] - pts[None, :]).astype(float))   # out to 3 and back
-    [1, 3, 2]
-    """
-    k = cost.shape[0] - 1
-    if k <= 1:
-        return list(range(1, k + 1))
-
-    def length(t):
-        seq = [0, *t, 0]
-        return sum(cost[a, b] for a, b in zip(seq, seq[1:]))
-
-    if k <= 7:
-        return list(min(itertools.permutations(range(1, k + 1)), key=length))
-    tour, left = [], set(range(1, k + 1))
-    at = 0
-    while left:
-        at = min(left, key=lambda j: cost[at, j])
-        tour.append(at)
-        left.remove(at)
-    improved = True
-    while improved:
-        improved = False
-        for i in range(len(tour) - 1):
-            for j in range(i + 1, len(tour)):
-                cand = tour[:i] + tour[i:j + 1][::-1] + tour[j + 1:]
-                if length(cand) < length(tour) - 1e-9:
-                    tour, improved = cand, True
-    return tour
-
-
-def solve(instance: GTSPInstance, method: str, seed: int | None = None, **params) -> OrderResult:
-    """Order one instance with ``method`` (the order package's ``solve_order``, when present).
-
-    A one-cluster instance (a room of one cell) is solved here: its best node is obvious.
-    Until ``antpath.coverage.order.solve`` exists, every method falls back to a nearest
-    neighbour tour (named ``"<method>-fallback-nn"``).
-
-    Raises
-    ------
-    InvalidParameter
-        From the solver, for bad parameters.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> inst = GTSPInstance(cost=np.array([[0, 1, 2], [3, 0, 1], [1, 1, 0.]]), cluster=np.array([0, 1, 1]))
-    >>> solve(inst, "nn2opt").tour
-    [0, 2]
-    """
-    t0 = time.perf_counter()
-    if instance.n_clusters == 2:
-        nodes = instance.members[1]
-        loop = instance.cost[0, nodes] + instance.cost[nodes, 0]
-        j = int(nodes[int(np.argmin(loop))])
-        return OrderResult(method, [0, j], float(loop.min()), time.perf_counter() - t0, seed=seed, optimal=True)
-    try:
-        from .order.solve import solve_order, yardstick
-    except ImportError:
-        return _nearest_neighbour(instance, method, seed, t0)
-    if method == "yardstick":
-        return yardstick(instance)
-    return solve_order(instance, method, seed=seed, **params)
-
-
-def _nearest_neighbour(instance: GTSPInstance, method: str, seed, t0: float) -> OrderResult:
-    cost, cluster = instance.cost, instance.cluster
-    seen = np.zeros(instance.n_clusters, bool)
-    seen[0] = True
-    tour, at = [0], 0
-    while not seen.all():
-        row = np.where(seen[cluster], np.inf, cost[at])
-        at = int(np.argmin(row))
-        tour.append(at)
-        seen[cluster[at]] = True
-    return OrderResult(f"{method}-fallback-nn", tour, instance.tour_cost(tour), time.perf_counter() - t0, seed=seed)
 
 
 class _Plan:
-    """Rooms one at a time: instance, ordering, then the room's part of the path."""
+    """The chosen method's chain of rooms, and the yardstick's chain beside it (timed apart)."""
 
-    def __init__(self, space, sweeps, order, seed, yardstick, edges, params, clock) -> None:
-        with clock("cost_matrix"):
-            self.full = MaskGraph(space.reachable)
-        self.space, self.sweeps = space, sweeps
-        self.order, self.seed, self.use_yardstick, self.edges = order, seed, yardstick, edges
+    def __init__(self, space, rooms, timer, order, seed, yardstick, mopup, params, clock) -> None:
+        self.space, self.rooms, self.timer = space, rooms, timer
+        self.order, self.seed, self.use_yardstick, self.mopup = order, seed, yardstick, mopup
         self.params, self.clock = params, clock
-        self.builder = PathBuilder()
-        self.order_cost = 0.0
-        self.yardstick_cost = 0.0
         self.yardstick_seconds = 0.0
         self.compile_seconds = 0.0
         self.yardstick_methods: set[str] = set()
         self.method_name = order
         self.history: list[dict] | None = None
-        self.nodes = 0
-        self.instances: list[GTSPInstance] = []  # one per room, in visiting order
+        self.order_cost = 0.0
+        self.yardstick_cost = None
 
     def run(self) -> None:
-        res = self.space.grid.resolution
-        dock = self.space.start
         with self.clock("cost_matrix"):
-            anchors = [dock] + [_anchor(s) for s in self.sweeps]
+            self.full = MaskGraph(self.space.reachable)
+            problems = [RoomProblem(r, self.full, self.timer) for r in self.rooms]
+            anchors = [self.space.start] + [anchor(r) for r in self.rooms]
             d = tour_distances(self.space.reachable, anchors, self.full)
         with self.clock("ordering"):
             visit = room_tour(d)
-        at = dock
-        self.builder.add("transit", np.array([dock]))
-        for i, k in enumerate(visit):
-            target = anchors[visit[i + 1]] if i + 1 < len(visit) else dock
-            at = self._room(self.sweeps[k - 1], at, target, res)
-        with self.clock("assembly"):
-            self.builder.add("transit", self.full.path(at, dock))
+        self.chain = Chain(self.space, problems, visit, anchors, self.full, self.timer, self.clock, self.mopup)
+        self.chain.run(self._order)
+        self.nodes = sum(i.n_nodes for i in self.chain.instances)
+        self.instances = self.chain.instances
+        self.order_cost = self.timer(self.chain.builder.path())
+        if self.use_yardstick:
+            t0 = time.perf_counter()
+            other = Chain(self.space, problems, visit, anchors, self.full, self.timer, self.clock, self.mopup)
+            other.run(self._yardstick)
+            self.yardstick_cost = self.timer(other.builder.path())
+            self.yardstick_seconds += time.perf_counter() - t0
 
-    def _room(self, sweep: RoomSweep, at, target, res: float):
-        if self.edges:
-            with self.clock("assembly"):
-                at = self._edge(sweep, at)
-        with self.clock("cost_matrix"):
-            instance, entries, exits = self._instance(sweep, at, target, res)
-        self.nodes += instance.n_nodes
-        self.instances.append(instance)
-        chosen = self._order(instance)
-        with self.clock("assembly"):
-            for node in chosen.tour[1:]:
-                cell, variant = divmod(node - 1, 4)
-                entry = tuple(entries[node - 1].tolist())
-                prev = chosen.tour[chosen.tour.index(node) - 1]
-                self.builder.add("transit", self.full.path(at, entry, instance.cost[prev, node] / res))
-                pts, pieces = sweep.sweep(cell, variant)
-                self.builder.add("lane", pts, pieces)
-                at = tuple(exits[node - 1].tolist())
-        return at
-
-    def _instance(self, sweep: RoomSweep, at, target, res: float):
-        entries, exits = sweep.ends()
-        n = len(entries) + 1
-        cost = np.zeros((n, n))
-        cost[0, 1:] = self.full.distances([at], entries)[0]
-        cost[1:, 0] = self.full.distances([target], exits)[0]  # moves are symmetric
-        room = MaskGraph(sweep.mask, sweep.offset)
-        ux, inv_x = np.unique(exits, axis=0, return_inverse=True)
-        ue, inv_e = np.unique(entries, axis=0, return_inverse=True)
-        inner = room.distances(ux, ue)
-        cost[1:, 1:] = inner[np.ravel(inv_x)][:, np.ravel(inv_e)]
-        cluster = np.concatenate([[0], 1 + np.arange(n - 1) // 4])
-        lanes = sum(cl.lane_cells() for cl in sweep.lanes) * res
-        return GTSPInstance(cost=cost * res, cluster=cluster, sweep_cost=lanes), entries, exits
-
-    def _order(self, instance: GTSPInstance) -> OrderResult:
+    def _order(self, instance) -> OrderResult:
         methods = ("aco", "nn2opt", "yardstick") if self.order == "best" else (self.order,)
         results = []
         with self.clock("ordering"):
             for method in methods:
-                r = solve(instance, method, seed=self.seed, **({} if method == "yardstick" else self.params))
+                if method == "greedy":
+                    t0 = time.perf_counter()
+                    tour = nearest_neighbour(instance)
+                    r = OrderResult("greedy", tour, instance.tour_cost(tour), time.perf_counter() - t0, seed=self.seed)
+                else:
+                    r = solve(instance, method, seed=self.seed, **({} if method == "yardstick" else self.params))
                 self.compile_seconds += r.compile_seconds
                 results.append(r)
         chosen = min(results, key=lambda r: r.cost)
-        ys = [r for r in results if r.method.startswith("yardstick")]
-        if self.use_yardstick and not ys:
-            # the yardstick is a measuring stick, not part of planning: timed apart
-            t0 = time.perf_counter()
-            ys = [solve(instance, "yardstick")]
-            self.yardstick_seconds += time.perf_counter() - t0
-        if ys:
-            self.yardstick_cost += ys[0].cost
-            self.yardstick_methods.add(ys[0].method)
-        self.order_cost += chosen.cost
         if chosen.history:
             self.history = (self.history or []) + list(chosen.history)
         return chosen
 
-    def _edge(self, sweep: RoomSweep, at):
-        loop = perimeter(sweep.mask) + np.array(sweep.offset)
-        if len(loop) < 3:  # a room of one cell (or two): nothing to go round
-            return at
-        loop = loop[:-1]
-        i = int(np.argmin(((loop - np.array(at)) ** 2).sum(1)))
-        loop = np.concatenate([loop[i:], loop[:i], loop[i:i + 1]])
-        self.builder.add("transit", self.full.path(at, tuple(loop[0].tolist())))
-        self.builder.add("edge", self._repaired(loop))
-        return tuple(loop[0].tolist())
-
-    def _repaired(self, pts: np.ndarray) -> np.ndarray:
-        """Replace steps that cut a corner (or jump) by exact transits."""
-        bad = bad_steps(pts, self.space.reachable)
-        if not len(bad):
-            return pts
-        out, last = [], 0
-        for i in bad.tolist():
-            out.append(pts[last:i + 1])
-            out.append(self.full.path(tuple(pts[i].tolist()), tuple(pts[i + 1].tolist()))[1:-1])
-            last = i + 1
-        out.append(pts[last:])
-        return np.concatenate(out)
+    def _yardstick(self, instance) -> OrderResult:
+        r = solve(instance, "yardstick")
+        self.yardstick_methods.add(r.method)
+        return r

@@ -52,6 +52,7 @@ from ...errors import InvalidParameter
 from ...memory import gib, require
 from ...warmup import warm_once
 from . import kernel
+from .checks import check_range, check_seed
 from .instance import GTSPInstance, OrderResult
 from .nn2opt import LocalSearch, nearest_neighbour
 from .nn2opt import ensure_compiled as ensure_nn2opt_compiled
@@ -136,7 +137,6 @@ def make_params(**params) -> ColonyParams:
     ...
     antpath.errors.InvalidParameter: rho must be a number in [1e-06, 0.999999], got 1.5
     """
-    from .solve import check_range
 
     out = {}
     for name, value in params.items():
@@ -301,7 +301,6 @@ def solve_aco(instance: GTSPInstance, seed: int | None = None, **params) -> Orde
     >>> solve_aco(inst, seed=1).tour == solve_aco(inst, seed=1).tour
     True
     """
-    from .solve import check_seed
 
     p = make_params(**params)
     seed = check_seed(seed)

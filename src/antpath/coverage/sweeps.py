@@ -1,0 +1,227 @@
+"""Each room's work as ordering tasks: wall passes first, then lanes over what they left.
+
+For every room: the sweepable cells it owns (each sweepable cell belongs to the room of its
+nearest reachable cell), its wall passes (:mod:`.walls`), the cells those leave unswept,
+and for each lane orientation the boustrophedon cells of the room's part within r of an
+unswept cell (:mod:`.decomposition`; the ring beside the walls that the wall passes already
+swept is left out, so far fewer slivers) with their lanes (:mod:`.lanes`). The orientation
+kept is the one whose cells take less time to sweep. A *task* is a wall pass or a cell; a
+*drive* is one way of doing a task (its variants), with its own time under the speeds of
+``execution_s``: these are the nodes of the room's ordering problem.
+
+Examples
+--------
+>>> import numpy as np
+>>> from antpath.grid import GridMap
+>>> from antpath.coverage.space import configuration_space
+>>> from antpath.coverage.sweeps import room_tasks
+>>> space = configuration_space(GridMap(np.zeros((12, 20), bool)), (6, 6), robot_radius=2)
+>>> rooms = room_tasks(space, space.reachable.astype(int), (0, 90), spacing=4)
+>>> [t.kind for t in rooms[0].tasks], rooms[0].angle
+(['edge', 'lane'], 0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from .decomposition import boustrophedon
+from .evaluate import footprint_passes, path_length_cells, rotations
+from .lanes import VARIANTS, Connector, place_lanes, sweep_path
+from .mopup import spots
+from .walls import wall_passes
+
+
+@dataclass(frozen=True, eq=False)
+class Drive:
+    """One way of doing a task: map cells in order, their pieces, and the time it takes."""
+
+    points: np.ndarray
+    pieces: list
+    seconds: float
+
+    @property
+    def entry(self) -> tuple[int, int]:
+        return int(self.points[0, 0]), int(self.points[0, 1])
+
+    @property
+    def exit(self) -> tuple[int, int]:
+        return int(self.points[-1, 0]), int(self.points[-1, 1])
+
+    @property
+    def heading_in(self) -> float | None:
+        return _heading(self.points[:2])
+
+    @property
+    def heading_out(self) -> float | None:
+        return _heading(self.points[-2:])
+
+
+@dataclass(frozen=True, eq=False)
+class Task:
+    """A wall pass (``"edge"``) or a cell's lanes (``"lane"``) and the ways to do it."""
+
+    kind: str
+    drives: list[Drive]
+
+
+@dataclass(frozen=True, eq=False)
+class RoomTasks:
+    """One room: its tasks, its cells (map orientation), where its crop sits, its lane angle."""
+
+    room: int
+    offset: tuple[int, int]
+    mask: np.ndarray
+    owned: np.ndarray  # sweepable cells of the room (crop)
+    angle: int
+    tasks: list[Task]
+    cell_labels: np.ndarray  # decomposition cells of the kept angle (crop, map orientation)
+
+    @property
+    def n_lanes(self) -> int:
+        return sum(_lanes(t) for t in self.tasks)
+
+
+def _lanes(task: Task) -> int:
+    return sum(1 for k, _, _ in task.drives[0].pieces if k == "lane")
+
+
+def _heading(two: np.ndarray) -> float | None:
+    if len(two) < 2:
+        return None
+    d = two[-1] - two[0]
+    return math.atan2(float(d[0]), float(d[1]))
+
+
+class Timer:
+    """Seconds of a cell path under the speeds of ``execution_s``."""
+
+    def __init__(self, resolution: float, speed: float, turn_speed: float) -> None:
+        self.resolution, self.speed, self.turn_speed = resolution, speed, turn_speed
+
+    def __call__(self, points: np.ndarray) -> float:
+        return path_length_cells(points) * self.resolution / self.speed + rotations(points)[1] / self.turn_speed
+
+
+def owners(space, labels: np.ndarray) -> np.ndarray:
+    """The room of every sweepable cell: that of its nearest reachable cell (0 elsewhere).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from antpath.grid import GridMap
+    >>> from antpath.coverage.space import configuration_space
+    >>> space = configuration_space(GridMap(np.zeros((5, 5), bool)), (2, 2), robot_radius=1)
+    >>> int(owners(space, space.reachable.astype(int))[0, 0])
+    1
+    """
+    _, (ir, ic) = ndimage.distance_transform_edt(~space.reachable, return_indices=True)
+    out = np.where(space.sweepable, labels[ir, ic], 0)
+    return out
+
+
+def room_tasks(space, labels: np.ndarray, angles, spacing: int, *, edges: bool = True,
+               timer: Timer | None = None, clock=None) -> list[RoomTasks]:
+    """Every room's tasks (see the module docstring), rooms in label order.
+
+    Raises
+    ------
+    NoPath
+        Never for rooms of the reachable set.
+    """
+    timer = timer or Timer(space.grid.resolution, 0.3, 0.52)
+    clock = clock or _no_clock
+    owner = owners(space, labels)
+    margin = math.floor(space.radius + 1e-9) + 1
+    out = []
+    for room, box in enumerate(ndimage.find_objects(labels), start=1):
+        if box is None:
+            continue
+        box = tuple(slice(max(0, s.start - margin), min(n, s.stop + margin)) for s, n in zip(box, space.shape))
+        mask = labels[box] == room
+        reach = space.reachable[box]
+        owned = owner[box] == room
+        offset = (box[0].start, box[1].start)
+        with clock("walls"):
+            walls = wall_passes(mask, reach, owned & ~reach, space.radius) if edges else []
+            unswept = owned.copy()
+            tasks = []
+            for wall in walls:
+                drives = [_drive("edge", pts, offset, timer) for pts in wall.variants()]
+                tasks.append(Task("edge", drives))
+                unswept &= footprint_passes(wall.points, mask.shape, space.radius) == 0
+        best = None
+        for angle in angles:
+            cells, labels_crop = _cell_tasks(mask, unswept, angle, space.radius, spacing, offset, timer, clock)
+            estimate = sum(t.drives[0].seconds for t in cells)
+            if best is None or estimate < best[0] - 1e-9:
+                best = (estimate, angle, cells, labels_crop)
+        _, angle, cells, labels_crop = best
+        with clock("mopup"):
+            spot_tasks = _spot_tasks(unswept, cells, reach, space.radius, offset)
+        out.append(RoomTasks(room, offset, mask, owned, angle, tasks + cells + spot_tasks, labels_crop))
+    return out
+
+
+def _cell_tasks(mask, unswept, angle, radius, spacing, offset, timer, clock):
+    """The cell tasks of one room for one lane angle, and the cells' labels (crop)."""
+    transposed = angle == 0
+    with clock("decomposition"):
+        if not unswept.any():
+            return [], np.zeros(mask.shape, np.int64)
+        near = ndimage.distance_transform_edt(~unswept) <= radius + 1e-9
+        dec = boustrophedon(mask & near, transposed)
+        # every unswept cell goes to the cell of its nearest decomposed cell
+        _, (ir, ic) = ndimage.distance_transform_edt(dec.labels == 0, return_indices=True)
+        assigned = np.where(unswept, dec.labels[ir, ic], 0)
+    with clock("lanes"):
+        frame_assigned = assigned.T if transposed else assigned
+        connector = Connector(mask.T if transposed else mask)
+        tasks = []
+        for cell in dec.cells:
+            lanes = place_lanes(cell, frame_assigned == cell.id, radius, spacing)
+            if not lanes:
+                continue
+            drives = []
+            for v in VARIANTS:
+                pts, pieces = sweep_path(lanes, v, connector)
+                if transposed:
+                    pts = pts[:, ::-1]
+                drives.append(Drive(pts + np.array(offset), pieces, timer(pts)))
+            tasks.append(Task("lane", drives))
+    return tasks, dec.labels
+
+
+def _spot_tasks(unswept, cells, reach, radius, offset) -> list[Task]:
+    """Spots for what the lanes (each cell's first drive) leave unswept, as tasks of one drive."""
+    left = unswept.copy()
+    off = np.array(offset)
+    for task in cells:
+        left &= footprint_passes(task.drives[0].points - off, left.shape, radius) == 0
+    out = []
+    for spot, _ in spots(left, reach, radius):
+        point = np.array([spot], np.int64) + off
+        out.append(Task("spot", [Drive(point, [("transit", 0, 0)], 0.0)]))
+    return out
+
+
+def _drive(kind: str, pts: np.ndarray, offset, timer: Timer) -> Drive:
+    return Drive(pts + np.array(offset), [(kind, 0, len(pts) - 1)], timer(pts))
+
+
+class _NoClock:
+    def __call__(self, stage):
+        return self
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+_no_clock = _NoClock()
