@@ -17,6 +17,8 @@ from __future__ import annotations
 EXIT_FOUND = 0
 EXIT_NO_PATH = 1
 EXIT_BAD_INPUT = 2
+#: 128 + SIGTERM: what a shell reports for a command ended by ``kill``
+EXIT_TERMINATED = 143
 
 
 class AntpathError(Exception):
@@ -113,6 +115,12 @@ class RoomLabelsMismatch(AntpathError, ValueError):
 
 class CampaignLocked(CampaignError):
     """Another process holds the campaign's output folder (its lock file names the PID)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """A SIGTERM of the command or of a campaign: it unwinds as on Ctrl-C (workers ended, rows kept), exit 143."""
+
+    exit_code = EXIT_TERMINATED
 
 
 class AntpathWarning(UserWarning):

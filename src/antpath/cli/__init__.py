@@ -10,6 +10,7 @@ code  meaning
 1     no path: none exists, or a colony planner found none (``found: false``)
 2     bad input: one line ``antpath: error: ...`` on stderr, no traceback
 130   interrupted (Ctrl-C)
+143   terminated (SIGTERM): a campaign stops as on Ctrl-C, its workers ended
 ====  ==========================================================================
 
 Subcommands register themselves in :data:`SUBCOMMANDS`: a function that adds a
@@ -43,8 +44,10 @@ from ..errors import (
     AntpathWarning,
     InvalidParameter,
     PlotWriteError,
+    Terminated,
     UsageError,
 )
+from ..experiments.orphans import sigterm_as_interrupt
 from ..experiments.rows import map_label
 from ..grid import Cell, GridMap
 from ..io import load_map, map_inputs
@@ -72,7 +75,8 @@ exit codes:
   1    no path: none exists, or a colony planner found none (JSON has found: false)
   2    bad input (missing or unreadable map, cell outside the map or inside an
        obstacle, bad option value): one line 'antpath: error: ...' on stderr
-  130  interrupted"""
+  130  interrupted
+  143  terminated (SIGTERM)"""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -437,11 +441,15 @@ def _run(argv: Sequence[str] | None) -> int:
             args = build_parser().parse_args(argv)
         except UsageError as exc:
             return _fail(str(exc))
-        code = args.run(args)
+        with sigterm_as_interrupt():  # a SIGTERM unwinds like Ctrl-C: workers stopped, rows kept
+            code = args.run(args)
         sys.stdout.flush()  # a closed pipe or a full disk shows here, not at the interpreter's exit
         return code
     except AntpathError as exc:
         return _fail(str(exc), exc.exit_code)
+    except Terminated as exc:  # before KeyboardInterrupt, of which it is one
+        print(f"{PROG}: terminated", file=sys.stderr)
+        return exc.exit_code
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

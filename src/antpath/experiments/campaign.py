@@ -29,8 +29,11 @@ import csv
 import io
 import json
 import math
+import multiprocessing
 import os
+import signal
 import sys
+import threading
 import time
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
@@ -43,6 +46,7 @@ from ..errors import AntpathWarning, CampaignError, CampaignLocked, OutputExists
 from ..grid import Cell, GridMap
 from ..outputs import check_output_folder
 from ..result import PlanResult
+from .orphans import end_with_parent, sigterm_as_interrupt, stop_pool
 
 #: columns that measure the machine, not the algorithm: they differ between equal runs
 TIMING_COLUMNS = ("seconds", "compile_seconds")
@@ -504,17 +508,56 @@ def close_inherited_locks() -> None:
     _HELD.clear()
 
 
+def _worker_init(parent_pid: int | None, death_signal: bool = True) -> None:
+    """What every pool worker does first: drop the folder locks, leave signals to the parent, end with it."""
+    close_inherited_locks()
+    # Ctrl-C reaches the whole terminal group: the parent alone handles it, and stops the
+    # workers; a SIGTERM handler inherited from the parent would turn a SIGTERM of a worker
+    # into an exception inside its run instead of its end
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    end_with_parent(parent_pid, death_signal=death_signal)
+
+
+def worker_pool(jobs: int, *, death_signal: bool = True) -> ProcessPoolExecutor:
+    """A process pool whose workers end with this process, however it ends (see :mod:`.orphans`).
+
+    Every pool antpath starts comes from here. ``death_signal=False`` leaves only the
+    portable guard (the polling thread); the tests use it to check that guard alone.
+
+    Examples
+    --------
+    >>> with worker_pool(1) as pool:
+    ...     pool.submit(os.getppid).result() == os.getpid()
+    True
+
+    Raises
+    ------
+    ValueError
+        When ``jobs`` is below 1.
+    """
+    context = multiprocessing.get_context()
+    # the Linux parent-death signal fires when the *thread* that forked a worker ends; a pool
+    # made in another thread may outlive that thread, so it relies on the polling guard alone
+    death_signal = death_signal and threading.current_thread() is threading.main_thread()
+    # a forkserver worker's parent is the server, which outlives this process: watch this one another way
+    parent = None if context.get_start_method() == "forkserver" else os.getpid()
+    return ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=_worker_init,
+                               initargs=(parent, death_signal))
+
+
 def _processes(specs: Sequence[RunSpec], row_fn: RowFn, jobs: int) -> Iterator[dict]:
-    with ProcessPoolExecutor(max_workers=jobs, initializer=close_inherited_locks) as pool:
+    pool = worker_pool(jobs)
+    try:
         pending = {pool.submit(execute, spec, row_fn) for spec in specs}
-        try:
-            while pending:
-                done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                for future in done:
-                    yield future.result()
-        finally:
-            for future in pending:
-                future.cancel()
+        while pending:
+            done, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in done:
+                yield future.result()
+    except BaseException:  # Ctrl-C, SIGTERM, a failed run, a full disk (GeneratorExit): stop now
+        stop_pool(pool)
+        raise
+    pool.shutdown()
 
 
 def _require_dask() -> None:
@@ -840,7 +883,7 @@ def run_campaign(
     if scheduler is not None and jobs != 1:
         warnings.warn(f"--jobs {jobs} has no effect with --scheduler: the cluster's workers run the runs",
                       AntpathWarning, stacklevel=2)
-    with hold_folder(path.parent):
+    with sigterm_as_interrupt(), hold_folder(path.parent):
         return _run_held(specs, path, jobs, scheduler, resume, overwrite, progress, row_fn, label)
 
 
@@ -863,10 +906,11 @@ def _run_held(specs: list[RunSpec], path: Path, jobs: int, scheduler: Any, resum
         else:
             rows = _processes(todo, row_fn, jobs)
         if todo:
-            for row in rows:
-                writer.write(row)
-                ran += 1
-                bar.advance()
+            with contextlib.closing(rows):  # an exception here stops the workers now, not when rows is collected
+                for row in rows:
+                    writer.write(row)
+                    ran += 1
+                    bar.advance()
     finally:
         writer.close()
         bar.close()

@@ -38,7 +38,6 @@ import math
 import os
 import shlex
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -54,14 +53,15 @@ from .campaign import (
     Progress,
     RowWriter,
     RunSpec,
-    close_inherited_locks,
     execute,
     hold_folder,
     load_cached,
     read_rows,
     run_campaign,
     trim_partial_line,
+    worker_pool,
 )
+from .orphans import sigterm_as_interrupt, stop_pool
 from .sweep import MARKER, OPTIMUM_TOLERANCE, check_ours, markdown_table, output_folder
 
 DEFAULT_OUT = Path("antpath-out") / "tune"
@@ -403,8 +403,8 @@ class TrialRunner:
     """Runs one trial's specs in this process or on a pool kept for the whole study."""
 
     def __init__(self, jobs: int = 1) -> None:
-        # forked workers close the folder lock they inherit (the study holds it, not they)
-        self.pool = ProcessPoolExecutor(max_workers=jobs, initializer=close_inherited_locks) if jobs > 1 else None
+        # workers close the folder lock they inherit and end with this process (campaign.worker_pool)
+        self.pool = worker_pool(jobs) if jobs > 1 else None
 
     def __call__(self, specs: Sequence[RunSpec]) -> list[dict[str, Any]]:
         if self.pool is None:
@@ -414,6 +414,13 @@ class TrialRunner:
     def close(self) -> None:
         if self.pool is not None:
             self.pool.shutdown(cancel_futures=True)
+            self.pool = None
+
+    def stop(self) -> None:
+        """End the workers now (Ctrl-C, SIGTERM, a failed run): the trial in flight is dropped."""
+        if self.pool is not None:
+            stop_pool(self.pool)
+            self.pool = None
 
 
 class _TrialProgress(Progress):
@@ -522,7 +529,11 @@ def run_trials(study: Any, train: Sequence[Problem], *, preset: str, trials: int
 
     try:
         if left:
-            study.optimize(objective, n_trials=left, gc_after_trial=False)
+            with sigterm_as_interrupt():
+                study.optimize(objective, n_trials=left, gc_after_trial=False)
+    except BaseException:
+        runner.stop()
+        raise
     finally:
         writer.close()
         runner.close()
