@@ -1,4 +1,4 @@
-"""The cleaning-coverage targets of issue 11, measured on the shared and the generated floor plans.
+"""The cleaning-coverage targets (issues 11 and 15), measured on the shared and the generated floor plans.
 
 A plain script, not a test: it prints a markdown table, one row per map and robot radius,
 and the command that made it. Per row, against the contract of docs/coverage.md:
@@ -6,10 +6,15 @@ and the command that made it. Per row, against the contract of docs/coverage.md:
 - coverage of the sweepable cells and of all free cells (target >= 99.0 % of sweepable);
 - path points outside the reachable set or on a forbidden cell, and the validator's problem
   count (moves, corner cuts, dock to dock) (target 0 and 0);
-- overlap, the mean passes over covered cells (target <= 1.3);
-- length / (sweepable area / tool width): 1.0 is a perfect single sweep (target <= 1.25);
-- execution time (length / 0.3 m/s + rotation / 0.52 rad/s);
-- the ordering's cost beside the yardstick's on the same instances, and the gap;
+- overlap, the mean passes over covered cells, and the wall strip's share of the sweepable
+  area (the cells only the boundary reaches: where it is most of the floor, passes are many);
+- length / (sweepable area / tool width): 1.0 is a perfect single sweep;
+- turns over 30 degrees and execution time (length / 0.3 m/s + rotation / 0.52 rad/s), also
+  per square metre cleaned, beside the landed planner's before the lane redesign
+  (``--before FILE``: rows of ``benchmarks/coverage_before.py``) and the two plain baselines
+  on the same map: lanes + mop-up (``edges=False, order="greedy"``) and walls first with a
+  greedy order (``order="greedy"``);
+- the plan's driven time beside the yardstick's plan (each room ordered by the yardstick);
 - end-to-end seconds (compile time and the yardstick apart) and seconds per stage.
 
 Maps: the shared ROS floor plans in ``../shared/benchmarks/floorplans`` (aws_small_house,
@@ -59,7 +64,11 @@ SHARED = (
     ("turtlebot3", "turtlebot3/map.yaml", None),
 )
 QUICK_SHARED = ("turtlebot3", "aws_small_house")
-TARGETS = dict(coverage=0.99, overlap=1.3, length_ratio=1.25)
+TARGETS = dict(coverage=0.99)
+#: issue 15's medians per radius: overlap, length ratio
+MEDIAN_TARGETS = {0.15: (1.30, 1.20), 0.3: (1.50, 1.40)}
+#: the plain baselines every row is set beside (planned without the yardstick)
+BASELINES = (("lanes+mop-up", dict(edges=False, order="greedy")), ("walls+greedy", dict(order="greedy")))
 #: --ablation: the colony's switches (order/colony.py; defaults adaptive_rho off, the others on)
 ABLATION = (
     ("defaults", {}),
@@ -99,8 +108,11 @@ def measure(label: str, grid: antpath.GridMap, keepout, radius_m: float, args: a
     try:
         t0 = time.perf_counter()
         r = cover(grid, robot_radius_m=radius_m, keepout=keepout, order=args.order, seed=args.seed,
-                  yardstick=not args.no_yardstick, hooks=not args.no_hooks)
+                  yardstick=not args.no_yardstick)
         wall = time.perf_counter() - t0
+        base = {} if args.no_baselines else {
+            name: cover(grid, robot_radius_m=radius_m, keepout=keepout, seed=args.seed, yardstick=False, **kw)
+            for name, kw in BASELINES}
     except Exception as exc:  # a benchmark reports every map, also the one that fails
         traceback.print_exc(file=sys.stderr)
         return dict(row, error=f"{type(exc).__name__}: {' '.join(str(exc).split())[:120]}")
@@ -114,10 +126,13 @@ def measure(label: str, grid: antpath.GridMap, keepout, radius_m: float, args: a
         bad |= np.asarray(r.forbidden)[path[:, 0], path[:, 1]]
     problems = validate_cover_path(path, r.reachable, dock=r.start, forbidden=r.forbidden, limit=10**9)
     sweepable_m2 = int(r.sweepable.sum()) * grid.resolution**2
+    strip = float((r.sweepable & ~r.reachable).sum() / max(1, r.sweepable.sum()))
+    cleaned_m2 = r.counts["covered"] * grid.resolution**2
     tool_m = r.parameters.get("tool_width_m", 2 * radius_m)
     return dict(
         row, rooms=r.counts["rooms"], cells=r.counts["cells"], coverage=r.coverage, coverage_free=r.coverage_free,
-        outside=int(bad.sum()),
+        outside=int(bad.sum()), strip=strip, rotations_30=r.rotations_30, cleaned_m2=cleaned_m2,
+        baselines={k: dict(execution_s=b.execution_s, coverage=b.coverage, overlap=b.overlap) for k, b in base.items()},
         problems=len(problems), overlap=r.overlap, length_m=r.length_m,
         length_ratio=r.length_m / (sweepable_m2 / tool_m) if sweepable_m2 else float("nan"),
         execution_s=r.execution_s, order=r.order, order_cost=r.order_cost, yardstick_cost=r.yardstick_cost,
@@ -131,41 +146,63 @@ def _mark(ok: bool) -> str:
     return "" if ok else " ✗"
 
 
-def _cell(row: dict) -> str:
+def _before(row: dict, before: dict) -> dict | None:
+    return before.get((row["map"], round(row["radius_m"], 3)))
+
+
+def _cell(row: dict, before: dict) -> str:
     if "error" in row:
-        return f"| {row['map']} | {row['radius_m']:g} | error: {row['error']} |" + " |" * 12
-    gap = "" if row["gap"] is None else f"{row['gap']:+.1%}"
-    cost = "" if row["order_cost"] is None else f"{row['order_cost']:.1f}"
-    yard = "" if row["yardstick_cost"] is None else f"{row['yardstick_cost']:.1f}"
+        return f"| {row['map']} | {row['radius_m']:g} | error: {row['error']} |" + " |" * 16
+    was = _before(row, before)
+    yard = "" if row["yardstick_cost"] is None else f"{row['yardstick_cost']:.0f}"
+    gap = "" if row["gap"] is None else f"{row['gap']:+.2%}"
     stages = " / ".join(f"{row['stages'][k]:.2f}" for k in STAGES)
+    base = " / ".join(f"{b['execution_s']:.0f}{_mark(row['execution_s'] < b['execution_s'])}"
+                      for b in row["baselines"].values()) or "-"
+    exec_was = rot_was = "-"
+    if was:
+        exec_was = f"{was['execution_s']:.0f}{_mark(row['execution_s'] <= 0.5 * was['execution_s'])}"
+        rot_was = f"{was['rotations_30']}{_mark(row['rotations_30'] <= 0.4 * was['rotations_30'])}"
+        exec_was += f" ({row['execution_s'] / was['execution_s']:.2f}x)"
+        rot_was += f" ({row['rotations_30'] / was['rotations_30']:.2f}x)"
+    m2 = row["cleaned_m2"] or float("nan")
     return (
         f"| {row['map']} | {row['radius_m']:g} "
         f"| {row['coverage']:.2%}{_mark(row['coverage'] >= TARGETS['coverage'])} | {row['coverage_free']:.2%} "
         f"| {row['outside']}{_mark(row['outside'] == 0)} | {row['problems']}{_mark(row['problems'] == 0)} "
-        f"| {row['overlap']:.2f}{_mark(row['overlap'] <= TARGETS['overlap'])} "
-        f"| {row['length_ratio']:.2f}{_mark(row['length_ratio'] <= TARGETS['length_ratio'])} "
-        f"| {row['execution_s']:.0f} | {cost} | {yard} | {gap} "
-        f"| {row['seconds']:.2f} | {row['compile_seconds']:.2f} | {stages} |"
+        f"| {row['overlap']:.2f}{_mark(row['overlap'] <= 1.8)} | {row['strip']:.0%} | {row['length_ratio']:.2f} "
+        f"| {row['rotations_30']} | {rot_was} | {row['rotations_30'] / m2:.2f} "
+        f"| {row['execution_s']:.0f} | {exec_was} | {row['execution_s'] / m2:.1f} | {base} "
+        f"| {yard} | {gap} | {row['seconds']:.2f} | {row['compile_seconds']:.2f} | {stages} |"
     )
 
 
-def print_table(rows: list[dict]) -> None:
+def print_table(rows: list[dict], before: dict) -> None:
+    names = " / ".join(name for name, _ in BASELINES)
     print("| map | r m | coverage of sweepable | coverage of free | points outside reachable "
-          "| validator problems | overlap | length / (A/w) | execution s | order cost m | yardstick m "
-          f"| gap | seconds | compile s | {' / '.join(STAGES)} s |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| validator problems | overlap | wall strip share | length / (A/w) | turns > 30° | before | turns per m² "
+          f"| execution s | before | s per m² | {names} execution s | yardstick plan s | gap | seconds | compile s "
+          f"| {' / '.join(STAGES)} s |")
+    print("|" + "---|" * 20)
     for row in rows:
-        print(_cell(row))
+        print(_cell(row, before))
     done = [r for r in rows if "error" not in r]
-    met = [r for r in done if r["coverage"] >= TARGETS["coverage"] and r["outside"] == 0 and r["problems"] == 0
-           and r["overlap"] <= TARGETS["overlap"] and r["length_ratio"] <= TARGETS["length_ratio"]]
-    print(f"\n✗ = misses its target (coverage >= 99.0 %, 0 outside, 0 problems, overlap <= 1.3, "
-          f"length <= 1.25 A/w). All targets met on {len(met)} of {len(rows)} rows"
-          f"{'' if len(done) == len(rows) else f'; {len(rows) - len(done)} rows failed with an error'}.")
+    print("\n✗ = misses its target: coverage >= 99.0 %, 0 outside, 0 problems, overlap <= 1.8, turns at most "
+          "0.4x and execution at most 0.5x of before, execution below each baseline's.")
+    for radius, (overlap, ratio) in MEDIAN_TARGETS.items():
+        at = [r for r in done if abs(r["radius_m"] - radius) < 1e-9]
+        if at:
+            mo, mr = np.median([r["overlap"] for r in at]), np.median([r["length_ratio"] for r in at])
+            print(f"r = {radius:g} m, {len(at)} rows: median overlap {mo:.2f} (target <= {overlap:.2f}"
+                  f"{'' if mo <= overlap else ', missed'}), median length {mr:.2f} x A/w (target <= {ratio:.2f}"
+                  f"{'' if mr <= ratio else ', missed'}), median {np.median([r['execution_s'] / r['cleaned_m2'] for r in at]):.1f}"
+                  f" s and {np.median([r['rotations_30'] / r['cleaned_m2'] for r in at]):.2f} turns per m² cleaned.")
     gaps = [r["gap"] for r in done if r["gap"] is not None]
     if gaps:
-        print(f"Order cost against the yardstick: median gap {np.median(gaps):+.2%}, worst {max(gaps):+.2%} "
+        print(f"Driven time against the yardstick's plan: median gap {np.median(gaps):+.2%}, worst {max(gaps):+.2%} "
               f"over {len(gaps)} rows.")
+    if len(done) < len(rows):
+        print(f"{len(rows) - len(done)} rows failed with an error.")
 
 
 def ablation(n_plans: int) -> None:
@@ -213,7 +250,9 @@ def main() -> None:
     parser.add_argument("--order", default="aco", help="ordering method (default aco, the pipeline's default)")
     parser.add_argument("--seed", type=int, default=0, help="the ordering's seed (default 0)")
     parser.add_argument("--no-yardstick", action="store_true", help="skip the yardstick (faster, no gap column)")
-    parser.add_argument("--no-hooks", action="store_true", help="plan without the hooks along walls (cover(hooks=False))")
+    parser.add_argument("--no-baselines", action="store_true", help="skip the two plain baselines per row")
+    parser.add_argument("--before", type=Path, help="JSON lines of the planner before the redesign "
+                        "(benchmarks/coverage_before.py) to set beside each row")
     parser.add_argument("--jsonl", type=Path, help="also append one JSON object per row to this file")
     parser.add_argument("--figures", type=Path, metavar="DIR", help="also draw each plan to DIR/<map>_r<r>.png")
     parser.add_argument("--ablation", action="store_true",
@@ -240,7 +279,12 @@ def main() -> None:
             if args.jsonl:
                 with args.jsonl.open("a") as out:
                     out.write(json.dumps(row) + "\n")
-    print_table(rows)
+    before = {}
+    if args.before and args.before.exists():
+        for line in args.before.read_text().splitlines():
+            b = json.loads(line)
+            before[(b["map"], round(b["radius_m"], 3))] = b
+    print_table(rows, before)
 
 
 if __name__ == "__main__":

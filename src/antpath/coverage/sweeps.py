@@ -174,6 +174,9 @@ def _cell_tasks(mask, unswept, angle, radius, spacing, offset, timer, clock):
         if not unswept.any():
             return [], np.zeros(mask.shape, np.int64)
         near = ndimage.distance_transform_edt(~unswept) <= radius + 1e-9
+        # close the notches a jagged unswept edge leaves: each would open a cell of its own
+        size = 2 * math.floor(radius + 1e-9) + 1
+        near = ndimage.binary_closing(near, np.ones((size, size), bool), border_value=1)
         dec = boustrophedon(mask & near, transposed)
         # every unswept cell goes to the cell of its nearest decomposed cell
         _, (ir, ic) = ndimage.distance_transform_edt(dec.labels == 0, return_indices=True)
