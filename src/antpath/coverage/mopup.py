@@ -23,10 +23,10 @@ import numpy as np
 from scipy import ndimage
 
 #: a spot must sweep this many unswept cells to be worth the detour
-MIN_CELLS = 2
+MIN_CELLS = 4
 
 
-def spots(unswept: np.ndarray, reachable: np.ndarray, radius: float, min_cells: int = MIN_CELLS) -> list:
+def spots(unswept: np.ndarray, reachable: np.ndarray, radius: float, min_cells: int | None = None) -> list:
     """``[(spot cell, cells it sweeps), ...]`` over the True cells of ``unswept`` (see the module docstring).
 
     Raises
@@ -36,6 +36,7 @@ def spots(unswept: np.ndarray, reachable: np.ndarray, radius: float, min_cells: 
     """
     if not unswept.any() or not reachable.any():
         return []
+    min_cells = MIN_CELLS if min_cells is None else min_cells
     _, (ir, ic) = ndimage.distance_transform_edt(~reachable, return_indices=True)
     rows, cols = np.nonzero(unswept)
     cells = np.column_stack([rows, cols])

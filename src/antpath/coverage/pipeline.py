@@ -153,9 +153,11 @@ class RoomProblem:
         """Seconds of the transits src -> dst with their two junction turns."""
         us, inv_s = np.unique(src, axis=0, return_inverse=True)
         ud, inv_d = np.unique(dst, axis=0, return_inverse=True)
-        cells = graph.distances(us, ud)
-        if not np.isfinite(cells).all():  # the room's own cells do not join them: the whole map does
-            cells = np.where(np.isfinite(cells), cells, self.full.distances(us, ud))
+        # one search per source: from the fewer side (every move is reversible)
+        cells = graph.distances(us, ud) if len(us) <= len(ud) else graph.distances(ud, us).T.copy()
+        rows = np.flatnonzero(~np.isfinite(cells).all(axis=1))
+        if len(rows) and graph is not self.full:  # the room's own cells do not join them: the whole map does
+            cells[rows] = np.where(np.isfinite(cells[rows]), cells[rows], self.full.distances(us[rows], ud))
         cells = cells[np.ravel(inv_s)][:, np.ravel(inv_d)]
         heading = _directions(src, dst)
         turns = turn_between(h_src[:, None], heading) + turn_between(heading, h_dst[None, :])
