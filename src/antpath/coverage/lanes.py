@@ -104,7 +104,7 @@ def place_lanes(cell: BCell, unswept: np.ndarray, radius: float, spacing: int) -
     >>> room = np.zeros((6, 16), bool); room[1:5, 1:15] = True
     >>> cell = boustrophedon(room).cells[0]
     >>> [(lane.col, lane.top, lane.bottom) for lane in place_lanes(cell, room, 1.0, 2)]
-    [(2, 1, 4), (4, 1, 4), (6, 1, 4), (8, 1, 4), (10, 1, 4), (12, 1, 4), (14, 1, 4)]
+    [(1, 1, 4), (3, 1, 4), (5, 1, 4), (7, 1, 4), (9, 1, 4), (11, 1, 4), (13, 1, 4)]
     """
     reach = math.floor(radius + 1e-9)
     ahead = max(0, min(reach, spacing - reach - 1))

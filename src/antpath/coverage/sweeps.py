@@ -116,7 +116,7 @@ def owners(space, labels: np.ndarray) -> np.ndarray:
     >>> from antpath.grid import GridMap
     >>> from antpath.coverage.space import configuration_space
     >>> space = configuration_space(GridMap(np.zeros((5, 5), bool)), (2, 2), robot_radius=1)
-    >>> int(owners(space, space.reachable.astype(int))[0, 0])
+    >>> int(owners(space, space.reachable.astype(int))[0, 2])   # a strip cell by the top wall
     1
     """
     _, (ir, ic) = ndimage.distance_transform_edt(~space.reachable, return_indices=True)

@@ -97,10 +97,10 @@ def wall_passes(room: np.ndarray, reachable: np.ndarray, strip: np.ndarray | Non
     Examples
     --------
     >>> import numpy as np
-    >>> room = np.zeros((4, 6), bool); room[1:3, 1:5] = True
-    >>> reach = room.copy(); reach[1:3, 5] = True     # another room's cells on the right
+    >>> room = np.zeros((10, 6), bool); room[1:9, 1:5] = True
+    >>> reach = room.copy(); reach[1:9, 5] = True     # another room's cells on the right
     >>> [(p.closed, p.points[0].tolist(), p.points[-1].tolist()) for p in wall_passes(room, reach)]
-    [(False, [2, 4], [1, 4])]
+    [(False, [8, 4], [1, 4])]
     """
     room = np.asarray(room, bool)
     if not room.any():
