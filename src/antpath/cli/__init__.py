@@ -57,6 +57,7 @@ from ..result import PlanResult
 from . import cover, generate
 from .bench import add_bench_parser
 from .colony_options import add_colony_arguments, colony_parameters
+from .cover_bench import add_parser as add_cover_bench_parser
 from .numbers import ascii_int
 from .reproduce import add_reproduce_parser
 from .sweep import add_parser as add_sweep_parser
@@ -386,6 +387,7 @@ SUBCOMMANDS: dict[str, Callable[[Any], None]] = {
     "generate": generate.add_parser,
     "reproduce": add_reproduce_parser,
     "bench": add_bench_parser,
+    "cover-bench": add_cover_bench_parser,
     "sweep": add_sweep_parser,
     "tune": add_tune_parser,
 }
