@@ -4,8 +4,9 @@ and a passes heat map; and a GIF of the robot sweeping.
 The figure has two panels, both in map-frame metres (x right, y up, from the map's
 resolution and origin; in cells when the map has no resolution), cropped to the free space:
 
-- the plan: the sweepable floor tinted by room, free floor no plan can reach white,
-  walls and obstacles black, the unknown (or the inside of obstacles) grey, keepout zones
+- the plan: the sweepable floor tinted by room, free floor no plan can reach pale amber
+  and dotted (a closed room, the floor behind a door narrower than the robot; the legend
+  gives its area), walls and obstacles black, the unknown (or the inside of obstacles) grey, keepout zones
   red and hatched, sweepable cells the plan missed magenta (ringed when few); lanes blue,
   transits orange, the edge pass green, the dock a green dot;
 - the coverage count: how many times each cell entered the robot's footprint, with a
@@ -50,16 +51,17 @@ from PIL import Image
 from scipy import ndimage
 
 from ..coverage.result import CoverResult
-from ..errors import InvalidParameter, UnsupportedOutput
+from ..coverage.words import percent
+from ..errors import InvalidParameter, OutputWriteError, UnsupportedOutput
 from ..grid import GridMap
-from ..outputs import check_output, mark
+from ..outputs import atomic_path, check_output, mark
 
 #: figure formats written (each can carry antpath's mark, see antpath.outputs)
 FIGURE_FORMATS = (".png", ".pdf", ".svg")
 KINDS = {"lane": ("tab:blue", "lanes"), "transit": ("tab:orange", "transits"), "edge": ("tab:green", "edge pass")}
 WALL, UNKNOWN_GREY, MISSED, FORBIDDEN = "#000000", "#c8c8c8", "#e7298a", "#e41a1c"
-#: free floor no plan can clean (farther than r from every reachable centre)
-OUT_OF_REACH = "#ffffff"
+#: free floor no plan can clean (farther than r from every reachable centre): apart from walls and floor
+OUT_OF_REACH = "#fbe3a6"
 #: light room tints (cycled by label)
 ROOM_TINTS = ("#dbe9f6", "#fde0c5", "#d9f0d3", "#e7dcf2", "#fff5bf", "#d4f1f1", "#f9d5e5", "#e2e2d0")
 _DPI = 110
@@ -81,7 +83,8 @@ def _mask(result: CoverResult, name: str, shape: tuple[int, int]) -> np.ndarray 
 
 
 def _floor_tint(grid: GridMap, result: CoverResult) -> np.ndarray:
-    """RGB of the floor: sweepable cells tinted by room (their nearest room's), the rest white."""
+    """RGB of the floor: sweepable cells tinted by room (their nearest room's), the rest white
+    (free floor out of reach is painted over by :func:`_background`)."""
     rgb = np.ones((*grid.shape, 3))
     tints = np.array([_rgb(c) for c in ROOM_TINTS])
     rooms, sweepable = _mask(result, "rooms", grid.shape), _mask(result, "sweepable", grid.shape)
@@ -110,6 +113,9 @@ def _background(grid: GridMap, result: CoverResult, unknown: np.ndarray | None) 
         unknown = blocked & ~ndimage.binary_dilation(~blocked, structure=np.ones((5, 5), bool))
     elif np.shape(unknown) != grid.shape:
         raise InvalidParameter(f"the unknown mask has shape {np.shape(unknown)} but the map is {grid.shape}")
+    out_of_reach = _out_of_reach(grid, result)
+    if out_of_reach is not None:
+        rgb[out_of_reach] = _rgb(OUT_OF_REACH)
     rgb[blocked] = _rgb(WALL)
     rgb[blocked & np.asarray(unknown, dtype=bool)] = _rgb(UNKNOWN_GREY)
     forbidden = _mask(result, "forbidden", grid.shape)
@@ -119,6 +125,15 @@ def _background(grid: GridMap, result: CoverResult, unknown: np.ndarray | None) 
     if missed is not None:
         rgb[missed] = _rgb(MISSED)
     return rgb
+
+
+def _out_of_reach(grid: GridMap, result: CoverResult) -> np.ndarray | None:
+    """Free floor no plan can clean: free (and not forbidden) but not sweepable."""
+    free, sweepable = _mask(result, "free", grid.shape), _mask(result, "sweepable", grid.shape)
+    if sweepable is None:
+        return None
+    free = ~grid.blocked if free is None else free.astype(bool) & ~grid.blocked
+    return free & ~sweepable.astype(bool)
 
 
 def _missed(result: CoverResult, shape: tuple[int, int]) -> np.ndarray | None:
@@ -232,10 +247,19 @@ def _draw_plan(ax: Axes, grid: GridMap, result: CoverResult, frame: _Frame,
         # a few missed cells are a pixel each: ring them so they can be found
         x, y = frame.xy(np.argwhere(missed))
         ax.scatter(x, y, s=30, facecolors="none", edgecolors=MISSED, linewidths=1.0, zorder=4)
+    out_of_reach = _out_of_reach(grid, result)
+    if out_of_reach is not None and out_of_reach.any():
+        # dotted too, so a large unreachable area reads apart from the room tints
+        dots = ax.contourf(*_cell_centres(frame), out_of_reach.astype(float), levels=[0.5, 1.5],
+                           colors="none", hatches=[".."])
+        dots.set_edgecolor("#b8860b")
+        dots.set_linewidth(0)
+        area = float(out_of_reach.sum()) * frame.res**2
+        handles.append(Patch(facecolor=OUT_OF_REACH, edgecolor="#b8860b", hatch="..",
+                             label=f"free, out of the robot's reach ({area:.1f} {frame.unit}^2)"))
     if missed is not None:
-        handles.append(Patch(facecolor=OUT_OF_REACH, edgecolor="0.6", label="free, not sweepable"))
         sweepable = int(np.asarray(result.sweepable).sum())
-        share = f", {missed.sum() / sweepable:.2%}" if sweepable else ""
+        share = f", {percent(missed.sum() / sweepable)} %" if sweepable else ""
         handles.append(Patch(facecolor=MISSED, label=f"missed sweepable ({int(missed.sum())} cells{share})"))
     if result.rooms is not None and np.asarray(result.rooms).max() > 0:
         handles.append(Patch(facecolor=ROOM_TINTS[0], edgecolor="0.6",
@@ -279,7 +303,7 @@ def _title(result: CoverResult, title: str | None) -> str:
     if title is not None:
         return title
     name = result.map_name or "map"
-    line = (f"{name}: coverage {result.coverage:.1%} of sweepable ({result.coverage_free:.1%} of free), "
+    line = (f"{name}: coverage {percent(result.coverage, 1)}% of sweepable ({percent(result.coverage_free, 1)}% of free), "
             f"length {result.length_m:.1f} m, execution {result.execution_s:.0f} s")
     details = []
     radius = result.parameters.get("robot_radius_m")
@@ -288,8 +312,8 @@ def _title(result: CoverResult, title: str | None) -> str:
     if result.order:
         details.append(f"order {result.order}")
     if result.order_cost is not None and result.yardstick_cost:
-        details.append(f"order cost {result.order_cost:.1f} m vs yardstick {result.yardstick_cost:.1f} m "
-                       f"({result.order_gap:+.1%})")
+        details.append(f"driven {result.order_cost:.0f} s vs the yardstick's plan {result.yardstick_cost:.0f} s "
+                       f"({result.order_gap:+.2%})")
     return line + ("\n" + ", ".join(details) if details else "")
 
 
@@ -304,11 +328,13 @@ def _figure_path(path: str | os.PathLike, formats: tuple[str, ...], what: str, f
 
 
 def _save(fig: Figure, path: Path, dpi: int) -> None:
+    """Write the figure atomically (a temporary file moved into place), its format from the extension."""
     key = "Software" if path.suffix.lower() == ".png" else "Creator"
     try:
-        fig.savefig(path, dpi=dpi, metadata={key: mark("figure")})
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, format=path.suffix.lower().lstrip("."), metadata={key: mark("figure")})
     except OSError as exc:
-        raise InvalidParameter(f"cannot write {path}: {exc.strerror or exc}; check the folder") from None
+        raise OutputWriteError(f"cannot write {path}: {exc.strerror or exc}; check the folder") from None
 
 
 def save_cover_figure(
@@ -353,7 +379,9 @@ def save_cover_figure(
     OutputExists
         ``path`` exists and is not a figure antpath wrote (an input map image, perhaps).
     InvalidParameter
-        A mask of another shape than the map, or the file cannot be written.
+        A mask of another shape than the map.
+    OutputWriteError
+        The file cannot be written (an existing one is then left as it was).
 
     Examples
     --------
@@ -510,8 +538,8 @@ def save_cover_animation(
         The extension is not .gif.
     OutputExists
         ``path`` exists and is not an animation antpath wrote.
-    InvalidParameter
-        ``frames`` or ``fps`` out of range, a mask of another shape, or the file cannot be written.
+    InvalidParameter, OutputWriteError
+        ``frames`` or ``fps`` out of range, a mask of another shape; the file cannot be written.
 
     Examples
     --------
@@ -542,10 +570,11 @@ def save_cover_animation(
     images = [_draw_frame(canvas, ax, artists, grid, result, frame, first, t, covered)
               for t in np.linspace(0, max(len(result.path) - 1, 0), int(frames))]
     try:
-        images[0].save(path, format="GIF", save_all=True, append_images=images[1:], loop=0,
-                       duration=round(1000 / fps), comment=mark("figure").encode())
+        with atomic_path(path) as tmp:
+            images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:], loop=0,
+                           duration=round(1000 / fps), comment=mark("figure").encode())
     except OSError as exc:
-        raise InvalidParameter(f"cannot write {path}: {exc.strerror or exc}; check the folder") from None
+        raise OutputWriteError(f"cannot write {path}: {exc.strerror or exc}; check the folder") from None
     return len(images)
 
 
@@ -574,7 +603,7 @@ def _draw_frame(canvas: FigureCanvasAgg, ax: Axes, artists: dict[str, Any], grid
     share = (cleaned & area).sum() / max(int(area.sum()), 1)
     unit = frame.unit
     ax.set_title(f"{result.map_name or 'map'}: driven {driven * frame.res:.1f} of "
-                 f"{steps.sum() * frame.res:.1f} {unit}, cleaned {share:.1%} of sweepable", fontsize=9)
+                 f"{steps.sum() * frame.res:.1f} {unit}, cleaned {percent(share, 1)}% of sweepable", fontsize=9)
     canvas.draw()
     rgba = np.asarray(canvas.buffer_rgba())
     return Image.fromarray(rgba[..., :3].copy()).quantize(colors=64, method=Image.Quantize.MEDIANCUT)
