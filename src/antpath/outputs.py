@@ -18,6 +18,12 @@ comment), every report names the ``antpath`` command that wrote it, and the camp
 lock file holds it. Map files carry no mark (the formats have no room for one in
 general), so :func:`antpath.save_map` replaces an existing file only with ``force``.
 
+Every file is written **atomically** (:func:`atomic_path`, :func:`write_text_atomic`): to a
+temporary file beside the target, moved over it (``os.replace``) only once complete, so an
+interrupted or failed run, a full disk or a closed pipe never leaves a half-written file
+and never destroys the previous one. :func:`check_writable` checks a target file's folder
+before any work (it exists, is a folder and can be written).
+
 An output *folder* (``--out``) must be a folder, or creatable, and writable; a path
 that is a file, lies under a file or cannot be written (``/proc/x``, ``/sys/kernel``) is
 refused with one line before any run (:func:`check_output_folder`).
@@ -43,7 +49,8 @@ from __future__ import annotations
 import os
 import re
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from .errors import InvalidParameter, OutputExists, OutputWriteError
@@ -58,7 +65,7 @@ CSV_PREFIX = b"key,"
 PathLike = str | os.PathLike
 #: the mark followed by what antpath wrote: "antpath figure", "antpath map", the reports'
 #: "antpath reproduce ..." command lines; the word "antpath" alone (in someone's notes) is no mark
-_MARKED = re.compile(rb"antpath (?:figure|animation|map|campaign lock|reproduce|bench|sweep|tune|floorplan|poses)")
+_MARKED = re.compile(rb"antpath (?:figure|animation|map|campaign lock|reproduce|bench|sweep|tune|floorplan|poses|cover)")
 
 
 def mark(kind: str) -> str:
@@ -71,7 +78,11 @@ def mark(kind: str) -> str:
 
 
 #: formats with no room for a mark, recognised by their shape: kind -> suffix -> how the file begins
-_SHAPES = {"poses": {".csv": b"x,y,yaw\n", ".json": b'{"header": {"frame_id": '}}
+_SHAPES = {"poses": {".csv": (b"x,y,yaw\n", b"x,y,yaw,kind\n"), ".json": (b'{"header": {"frame_id": ',)}}
+
+
+#: how a message names a kind of output
+_KIND_WORDS = {"cover": "the JSON of a cover plan"}
 
 
 def written_by_antpath(path: PathLike, kind: str | None = None) -> bool:
@@ -102,7 +113,7 @@ def written_by_antpath(path: PathLike, kind: str | None = None) -> bool:
     if kind is not None:
         shape = _SHAPES.get(kind, {}).get(path.suffix.lower())
         if shape is not None:
-            return head.replace(b"\r\n", b"\n").startswith(shape)
+            return head.replace(b"\r\n", b"\n").startswith(shape)  # a tuple: any of them
         token = mark(kind).encode()
         return token in head or token in tail
     return head.startswith(CSV_PREFIX) or bool(_MARKED.search(head) or _MARKED.search(tail))
@@ -174,7 +185,7 @@ def check_output(
     if target.is_dir():
         raise InvalidParameter(f"{option} {target} is a directory; give a file name to write")
     if target.exists() and not force and not written_by_antpath(target, kind):
-        what = "antpath did not write it" if kind is None else f"antpath did not write it as {kind}"
+        what = "antpath did not write it" if kind is None else f"antpath did not write it as {_KIND_WORDS.get(kind, kind)}"
         raise OutputExists(
             f"{option} {target} exists and {what}; choose another file name, "
             "or pass --force (force=True) to replace it"
@@ -215,6 +226,110 @@ def check_output_folder(path: PathLike, option: str = "--out") -> Path:
             f"{option} {folder} cannot be written ({exc.strerror or exc}); choose a folder you can write to"
         ) from None
     return folder
+
+
+def check_writable(path: PathLike, option: str) -> Path:
+    """Check, before any work, that a file can be written at ``path``: its folder exists,
+    is a folder and is writable (a probe file is created and removed there).
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> check_writable(folder / "plan.png", "--plot").name
+    'plan.png'
+    >>> check_writable(folder / "no" / "plan.png", "--plot")
+    Traceback (most recent call last):
+    ...
+    antpath.errors.OutputWriteError: --plot .../no/plan.png: the folder .../no does not exist; create it or write elsewhere
+
+    Raises
+    ------
+    OutputWriteError
+        The folder is missing, is a file, or cannot be written.
+    """
+    target = Path(path)
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.exists():
+        raise OutputWriteError(f"{option} {target}: the folder {folder} does not exist; create it or write elsewhere")
+    if not folder.is_dir():
+        raise OutputWriteError(f"{option} {target}: {folder} is a file, not a folder; write elsewhere")
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".antpath-probe-"):
+            pass
+    except OSError as exc:
+        raise OutputWriteError(
+            f"{option} {target}: the folder {folder} cannot be written ({exc.strerror or exc}); write elsewhere"
+        ) from None
+    return target
+
+
+def _new_file_mode(target: Path) -> int:
+    """The mode a plainly created file would get (or the replaced file's own)."""
+    try:
+        return target.stat().st_mode & 0o777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
+
+
+@contextmanager
+def atomic_path(target: PathLike) -> Iterator[Path]:
+    """A temporary path beside ``target`` to write to; moved over ``target`` when the block ends.
+
+    The temporary file keeps the target's extension (writers that go by it still work) and
+    gets the mode a new file would. On any exception (Ctrl-C, a full disk, a writer's
+    error) it is removed and ``target`` is left as it was: never half written.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "a.txt"
+    >>> with atomic_path(out) as tmp:
+    ...     _ = tmp.write_text("done")
+    ...     out.exists()
+    False
+    >>> out.read_text(), sorted(p.name for p in out.parent.iterdir())
+    ('done', ['a.txt'])
+
+    Raises
+    ------
+    OSError
+        When the temporary file cannot be created or moved (the caller words it).
+    """
+    target = Path(target)
+    fd, name = tempfile.mkstemp(dir=target.parent if str(target.parent) else ".",
+                                prefix=f".{target.stem}.", suffix=f".antpath-tmp{target.suffix}")
+    os.close(fd)
+    tmp = Path(name)
+    try:
+        yield tmp
+        os.chmod(tmp, _new_file_mode(target))
+        os.replace(tmp, target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def write_text_atomic(path: PathLike, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` through :func:`atomic_path`.
+
+    >>> import tempfile, pathlib
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "a.csv"
+    >>> write_text_atomic(out, "x,y,yaw\\n"); out.read_text()
+    'x,y,yaw\\n'
+
+    Raises
+    ------
+    OSError
+        When the file cannot be written (the target is then untouched).
+    """
+    with atomic_path(path) as tmp:
+        with tmp.open("w", encoding="utf-8", newline="") as stream:
+            stream.write(text)
+            stream.flush()
+            os.fsync(stream.fileno())
 
 
 def figure_save_options(path: PathLike, kind: str = "figure") -> dict:

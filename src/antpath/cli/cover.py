@@ -1,7 +1,8 @@
 """``antpath cover``: a cleaning path over every reachable cell of a floor plan, dock to dock.
 
-A thin layer over :func:`antpath.coverage.cover`: parse, plan, print a table (or JSON),
-write the optional figure, animation and poses. Bad values raise
+A thin layer over :func:`antpath.coverage.cover`: parse and check every option, check every
+output before any planning, plan (progress on stderr), write the figure, animation, poses
+and JSON atomically, then print the table (or JSON) and the warnings. Bad values raise
 :class:`~antpath.errors.AntpathError` subclasses, which the main turns into one line
 ``antpath: error: ...`` and exit 2.
 
@@ -21,10 +22,11 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 from pathlib import Path
 from typing import Any
 
-from ..errors import InvalidParameter, OutputExists, OutsideMap
+from ..errors import InvalidParameter, OutputWriteError, OutsideMap
 from .numbers import ascii_float, ascii_int
 
 DESCRIPTION = """\
@@ -35,34 +37,42 @@ The robot is a disk of radius r (--robot-radius-m, default 0.15 m on a map with 
 resolution; --robot-radius in cells), the tool w wide (--tool-width-m, default 2r).
 Reachable: cells whose centre is farther than r from every obstacle centre, joined
 to the dock without corner cutting. Sweepable: free cells within r of a reachable
-centre. Coverage = covered sweepable / sweepable, covered meaning within r of the path.
-Rooms are cleaned one at a time in boustrophedon lanes; the order of the cells and
-the way each is entered is a generalized TSP solved by --order (aco: the ant colony,
-nn2opt: nearest neighbour + 2-opt, best: the cheapest of aco, nn2opt and the
-yardstick, all: one row per ordering); the yardstick's cost on the same instances
-is printed beside it. The start defaults to a reachable cell near the map's origin."""
+centre. Coverage = covered sweepable / sweepable, covered meaning within r of the path;
+"of free" = covered / all free floor, and a warning names the floor the robot cannot
+reach and why. Rooms are cleaned one at a time; the order of the work in each room is
+a generalized TSP solved by --order (aco: the ant colony, nn2opt: nearest neighbour +
+2-opt, best: the cheapest of aco, nn2opt and the yardstick, all: one row per
+ordering); the yardstick's cost is printed beside it (within --yardstick-budget-s).
+The start defaults to a reachable cell near the map's origin."""
 
 EPILOG = """\
-output: one row per ordering: coverage %, path length m, execution time s
-(length / speed + rotation / turn speed), order cost (transit metres of the chosen
-order), yardstick cost, gap %, seconds (compile time and yardstick apart), then the
-time of every stage. --json prints one object with every field of the result
-(with --order all: {"results": [...]}, one object per ordering).
+output: one row per ordering: coverage % of the sweepable and of the free floor,
+path length, execution time s (length / speed + rotation / turn speed), order cost
+(what the ordering minimises, docs/ordering.md), the yardstick's cost, gap %, seconds
+(compile time and the yardstick apart) and the yardstick's own seconds, then the time
+of every stage. With --order all, * marks the row with the lowest execution time: the
+plan written to --plot, --animate, --poses and --json-out. --json prints one object
+with every field of the result (with --order all: {"results": [...], "best": NAME}).
+Every output is checked before planning and written atomically (a temporary file
+moved into place); an existing file antpath did not write is replaced only with
+--force, an input never. Progress goes to stderr (--no-progress: none).
 
 exit codes:
   0    a plan was made
   2    bad input (map, start not reachable, radius leaving nothing admissible,
-       keepout mask or room labels of another shape, bad option): one line
-       'antpath: error: ...' on stderr
+       keepout mask or room labels of another shape or geometry, bad option, an
+       output that cannot be written): one line 'antpath: error: ...' on stderr
   130  interrupted
 
 examples:
   antpath cover ../shared/benchmarks/floorplans/aws_small_house/map.yaml --plot house.png
   antpath cover house.yaml --robot-radius-m 0.3 --order all
-  antpath cover depot.yaml --keepout depot_keepout.yaml --json
-  antpath cover house.yaml --start-m 0.5,1.0 --poses house_path.yaml --animate house.gif"""
+  antpath cover depot.yaml --keepout depot_keepout.yaml --json-out depot.json
+  antpath cover house.yaml --start-m 0.5,1.0 --poses house.csv --thin --animate house.gif"""
 
 ORDERS = ("aco", "nn2opt", "yardstick", "best", "greedy", "all")
+#: the file outputs: option -> what is written there
+OUTPUTS = {"plot": "figure", "animate": "figure", "poses": "poses", "json_out": "cover"}
 
 
 def parse_pair(text: str | None, option: str, kind=int) -> tuple | None:
@@ -94,6 +104,49 @@ def parse_pair(text: str | None, option: str, kind=int) -> tuple | None:
     return pair
 
 
+def number(text: str) -> float:
+    """An option's number in ASCII decimal notation (``float("1_0")`` would be 10).
+
+    >>> number("0.25")
+    0.25
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Not a number (argparse words it as ``invalid number value``).
+    """
+    try:
+        return ascii_float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid number value: {text!r}") from None
+
+
+def area_or_none(text: str) -> float | str:
+    """``--max-room-m2``: a number, or ``none`` (rooms are never cut into zones).
+
+    >>> area_or_none("40"), area_or_none("none")
+    (40.0, 'none')
+    """
+    return "none" if text.strip().lower() == "none" else number(text)
+
+
+def whole(text: str) -> int:
+    """A whole number in ASCII digits (``int("٣")`` would be 3).
+
+    >>> whole("12")
+    12
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        Not a whole number.
+    """
+    try:
+        return ascii_int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid whole number value: {text!r}") from None
+
+
 def add_parser(subparsers: Any) -> None:
     """Add the ``cover`` sub-parser; its ``run`` default is :func:`run`."""
     p = subparsers.add_parser("cover", help="plan a cleaning path over every reachable cell (coverage)",
@@ -104,39 +157,214 @@ def add_parser(subparsers: Any) -> None:
     start.add_argument("--start", metavar="R,C", help="dock cell ROW,COL (default: a reachable cell near the origin)")
     start.add_argument("--start-m", metavar="X,Y", help="dock position in metres in the map frame")
     radius = p.add_mutually_exclusive_group()
-    radius.add_argument("--robot-radius-m", type=float, metavar="R", help="robot radius in metres (default 0.15)")
-    radius.add_argument("--robot-radius", type=float, metavar="CELLS", help="robot radius in cells")
-    p.add_argument("--tool-width-m", type=float, metavar="W", help="cleaning width in metres (default 2 x radius)")
-    p.add_argument("--resolution", type=float, metavar="M",
+    radius.add_argument("--robot-radius-m", type=number, metavar="R", help="robot radius in metres (default 0.15)")
+    radius.add_argument("--robot-radius", type=number, metavar="CELLS", help="robot radius in cells")
+    p.add_argument("--tool-width-m", type=number, metavar="W", help="cleaning width in metres (default 2 x radius)")
+    p.add_argument("--resolution", type=number, metavar="M",
                    help="metres per cell, for maps that declare none (text, .npy, images, .map): needed by "
                         "the lengths in metres (ROS maps declare their own)")
-    p.add_argument("--keepout", metavar="MASK", help="Nav2 keepout mask (YAML+PGM) or map file of the same shape")
+    p.add_argument("--keepout", metavar="MASK", help="Nav2 keepout mask (YAML+PGM) or map file of the map's geometry")
     p.add_argument("--rooms", default="auto", metavar="auto|none|LABELS",
                    help="auto: segment rooms (default); none: one room; or a labels image / .npy")
     p.add_argument("--sweep-angle", default="auto", choices=("auto", "0", "90"),
                    help="lane direction per room: auto (default), 0 (along x) or 90 (along y)")
-    p.add_argument("--max-room-m2", type=float, default=60.0, metavar="A",
-                   help="rooms above A m^2 are cleaned zone by zone (default 60)")
+    p.add_argument("--max-room-m2", type=area_or_none, metavar="A|none",
+                   help="rooms above A m^2 are cleaned zone by zone (default 60; none: never)")
     p.add_argument("--no-edges", action="store_true",
                    help="no wall passes: lanes alone, the strips beside walls left to the mop-up (a baseline)")
     p.add_argument("--edges", action="store_true", help=argparse.SUPPRESS)  # walls first is the default now
     p.add_argument("--order", default="aco", choices=ORDERS, help="ordering method (default aco)")
-    p.add_argument("--seed", type=int, metavar="S", help="random seed of the colony")
-    p.add_argument("--lane-overlap-m", type=float, default=0.0, metavar="M",
+    p.add_argument("--seed", type=whole, metavar="S", help="random seed of the colony")
+    p.add_argument("--lane-overlap-m", type=number, default=0.0, metavar="M",
                    help="metres by which neighbouring lanes overlap (default 0: a tool width apart; the raster "
                         "already shares one cell column between them)")
-    p.add_argument("--speed-mps", type=float, default=0.3, metavar="V", help="driving speed for the execution time (0.3)")
-    p.add_argument("--turn-speed-radps", type=float, default=0.52, metavar="W", help="turning speed (0.52 rad/s)")
+    p.add_argument("--speed-mps", type=number, default=0.3, metavar="V", help="driving speed for the execution time (0.3)")
+    p.add_argument("--turn-speed-radps", type=number, default=0.52, metavar="W", help="turning speed (0.52 rad/s)")
     p.add_argument("--no-yardstick", action="store_true", help="skip the yardstick solve (faster)")
+    p.add_argument("--yardstick-budget-s", type=area_or_none, default=None, metavar="S|none",
+                   help="seconds the yardstick may take over the whole plan (default 10; none: no limit)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
-    p.add_argument("--plot", metavar="FILE", help="write a figure of the plan and its coverage counts")
+    p.add_argument("--json-out", metavar="FILE.json", help="write that JSON object to FILE.json (the table still prints)")
+    p.add_argument("--plot", metavar="FILE", help="write a figure of the plan and its coverage counts (.png/.pdf/.svg)")
     p.add_argument("--animate", metavar="FILE.gif", help="write a GIF of the robot cleaning")
-    p.add_argument("--poses", metavar="FILE", help="write the path as poses (.yaml/.json nav_msgs/Path, .csv)")
+    p.add_argument("--poses", metavar="FILE",
+                   help="write the path as poses (.csv x,y,yaw,kind; .yaml/.json nav_msgs/Path)")
+    p.add_argument("--thin", action="store_true",
+                   help="poses: keep every segment end and turn, drop the points within --thin-tolerance-m of them")
+    p.add_argument("--thin-tolerance-m", type=number, metavar="M",
+                   help="poses: how far a dropped point may lie from the thinned path (default half a cell)")
+    p.add_argument("--force", action="store_true",
+                   help="replace an existing output file that antpath did not write (never an input)")
+    p.add_argument("--no-progress", action="store_true", help="no progress on stderr")
     p.set_defaults(run=run)
 
 
+def _or_default(value, default):
+    """An option that takes a number or ``none``: not given -> ``default``, none -> None."""
+    return default if value is None else None if value == "none" else value
+
+
+def cover_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The options of :func:`antpath.cover` from the command line, every number checked
+    (one line naming the flag) before the map is even read.
+
+    Raises
+    ------
+    InvalidParameter
+        An option out of its range.
+    """
+    from ..coverage.checks import check_cover_options
+    from ..coverage.order.yardstick import BUDGET_S
+    from ..coverage.rooms import MAX_ROOM_M2
+
+    options = dict(robot_radius_m=args.robot_radius_m, robot_radius=args.robot_radius, tool_width_m=args.tool_width_m,
+                   keepout=args.keepout, rooms=args.rooms,
+                   sweep_angle=args.sweep_angle if args.sweep_angle == "auto" else int(args.sweep_angle),
+                   edges=not args.no_edges, seed=args.seed, lane_overlap_m=args.lane_overlap_m,
+                   speed_mps=args.speed_mps, turn_speed_radps=args.turn_speed_radps, yardstick=not args.no_yardstick,
+                   max_room_m2=_or_default(args.max_room_m2, MAX_ROOM_M2),
+                   yardstick_budget_s=_or_default(args.yardstick_budget_s, BUDGET_S))
+    check_cover_options({**options, "thin_tolerance_m": args.thin_tolerance_m}, flags=True)
+    if args.resolution is not None and not (math.isfinite(args.resolution) and args.resolution > 0):
+        raise InvalidParameter(f"--resolution must be a positive number of metres per cell, got {args.resolution:g}")
+    return options
+
+
+def _inputs(args: argparse.Namespace) -> list[Path]:
+    """Every file this run reads (the map, its image, the keepout mask and its image, room labels)."""
+    from ..io import map_inputs
+
+    files = list(map_inputs(args.map))
+    for extra in (args.keepout, args.rooms):
+        if extra and extra not in ("auto", "none") and Path(extra).exists():
+            files += map_inputs(extra) if Path(extra).suffix.lower() in (".yaml", ".yml") else [Path(extra)]
+    return files
+
+
+def _check_extension(option: str, target: str) -> None:
+    suffix = Path(target).suffix.lower()
+    if option == "plot":
+        from ..viz.coverage import FIGURE_FORMATS as formats
+    else:
+        formats = {"animate": (".gif",), "json_out": (".json",)}.get(option, ())
+    if formats and suffix not in formats:
+        raise InvalidParameter(f"{flag_of(option)} {target}: unknown extension {Path(target).suffix or '(none)'!r}; "
+                               f"use {', '.join(formats)}")
+
+
+def flag_of(option: str) -> str:
+    """``json_out`` -> ``--json-out``."""
+    return "--" + option.replace("_", "-")
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """Check every output before any planning: its extension, its folder (there and writable),
+    never an input, an existing file only if antpath wrote it as that kind (or ``--force``),
+    and no two outputs on one file.
+
+    Raises
+    ------
+    InvalidParameter, UnsupportedOutput
+        An extension the writer cannot write; two outputs on one file.
+    OutputExists
+        An input, or a file antpath did not write (without ``--force``).
+    OutputWriteError
+        A folder that does not exist or cannot be written.
+    """
+    from ..coverage.poses import check_pose_target
+    from ..outputs import check_output, check_writable, same_file
+
+    inputs = _inputs(args)
+    taken: dict[str, str] = {}
+    for option, kind in OUTPUTS.items():
+        target = getattr(args, option)
+        if target is None:
+            continue
+        if option == "poses":
+            check_pose_target(target, inputs=inputs, force=args.force)
+        else:
+            _check_extension(option, target)
+            check_output(target, flag_of(option), inputs=inputs, force=args.force, kind=kind)
+            check_writable(target, flag_of(option))
+        for other, path in taken.items():
+            if same_file(path, target):
+                raise InvalidParameter(f"{other} and {flag_of(option)} both name {target}; give each its own file")
+        taken[flag_of(option)] = target
+
+
+def _needs_resolution(args: argparse.Namespace, grid) -> None:
+    """Refuse what needs metres on a map that declares no resolution."""
+    if grid.resolution_declared:
+        return
+    metric = {"--start-m": args.start_m is not None, "--poses (metres in the map frame)": args.poses is not None,
+              "--max-room-m2": args.max_room_m2 not in (None, "none"),
+              "--thin-tolerance-m": args.thin_tolerance_m is not None, "--tool-width-m": args.tool_width_m is not None}
+    for option, given in metric.items():
+        if given:
+            raise InvalidParameter(f"{option} needs the map's resolution, and {grid.name or args.map} declares none "
+                                   "(only ROS map YAMLs do); pass --resolution M (metres per cell)")
+
+
+def _in_cells_warning(args: argparse.Namespace, grid) -> None:
+    """Say, once every check has passed, that a map without a resolution is planned in cells."""
+    import warnings
+
+    from ..errors import AntpathWarning
+
+    if not grid.resolution_declared:
+        warnings.warn(f"{grid.name or args.map} declares no resolution: lengths are in cells, areas in cells^2, and "
+                      "the execution time takes a cell for a metre; pass --resolution M for metres",
+                      AntpathWarning, stacklevel=2)
+
+
+def _start(args: argparse.Namespace, grid, cell, metres) -> tuple[int, int] | None:
+    """The dock: ``--start`` as given, or ``--start-m`` as the cell holding that point."""
+    from ..coverage.space import xy_cell
+
+    if metres is None:
+        return cell
+    x, y = metres
+    start = xy_cell(grid, x, y)
+    if not grid.contains(start):
+        x0, y0 = grid.origin
+        raise OutsideMap(
+            f"--start-m {x:g},{y:g} is outside the map (x {x0:g} to {x0 + grid.width * grid.resolution:g} m, "
+            f"y {y0:g} to {y0 + grid.height * grid.resolution:g} m)")
+    return start
+
+
+def announce(grid, enabled: bool, stream=None) -> None:
+    """Before the work: the memory a large map will take against the limit, and a cold compile."""
+    from ..coverage.checks import BYTES_PER_CELL, cover_memory
+    from ..coverage.compiled import cold_kernels, compile_notice
+    from ..memory import budget_share, gib
+
+    if not enabled:
+        return
+    stream = sys.stderr if stream is None else stream
+    if grid.n_cells >= 1_000_000:
+        print(f"antpath: cover: {grid.n_cells:,} cells: about {gib(cover_memory(grid.n_cells))} of memory "
+              f"({BYTES_PER_CELL} bytes per cell), within the limit of {budget_share()}", file=stream)
+    notice = compile_notice(cold_kernels())
+    if notice:
+        print(f"antpath: {notice}", file=stream, flush=True)
+
+
+def best_of(results: list) -> Any:
+    """The plan written for ``--order all``: the lowest execution time (then the higher coverage).
+
+    >>> from types import SimpleNamespace as R
+    >>> best_of([R(execution_s=9.0, coverage=1.0), R(execution_s=8.0, coverage=0.9)]).execution_s
+    8.0
+    """
+    return min(results, key=lambda r: (r.execution_s, -r.coverage))
+
+
 def run(args: argparse.Namespace) -> int:
-    """Plan, print, write the optional outputs; the exit code (0), or raise an AntpathError.
+    """Check, plan, write the outputs, then print; the exit code (0), or raise an AntpathError.
+
+    Every option and output is checked before any planning; the files are written before
+    anything goes to stdout, so a closed pipe (``| head -1``) cannot lose them.
 
     Raises
     ------
@@ -144,96 +372,114 @@ def run(args: argparse.Namespace) -> int:
         For every bad input (the main prints one line and exits 2).
     """
     from ..coverage import cover
-    from ..coverage.space import xy_cell
+    from ..coverage.planner import STAGES
     from ..io import load_map
+    from .stages import StageProgress
 
+    options = cover_options(args)
+    cell, metres = parse_pair(args.start, "--start", int), parse_pair(args.start_m, "--start-m", float)
+    check_outputs(args)
     grid = load_map(args.map, resolution=args.resolution)
-    _check_outputs(args)
-    start = parse_pair(args.start, "--start", int)
-    if args.start_m is not None:
-        x, y = parse_pair(args.start_m, "--start-m", float)
-        start = xy_cell(grid, x, y)
-        if not grid.contains(start):
-            x0, y0 = grid.origin
-            raise OutsideMap(
-                f"--start-m {x:g},{y:g} is outside the map (x {x0:g} to {x0 + grid.width * grid.resolution:g} m, "
-                f"y {y0:g} to {y0 + grid.height * grid.resolution:g} m)")
+    _needs_resolution(args, grid)
+    start = _start(args, grid, cell, metres)
     radius_note = ""
-    radius_m = args.robot_radius_m
-    if radius_m is None and args.robot_radius is None:
+    if args.robot_radius_m is None and args.robot_radius is None:
         radius_note = " (default)"
-        radius_m = 0.15 if grid.resolution != 1.0 else None
-    options = dict(robot_radius_m=radius_m, robot_radius=args.robot_radius, tool_width_m=args.tool_width_m,
-                   keepout=args.keepout, rooms=args.rooms,
-                   sweep_angle=args.sweep_angle if args.sweep_angle == "auto" else int(args.sweep_angle),
-                   edges=not args.no_edges, seed=args.seed, lane_overlap_m=args.lane_overlap_m, speed_mps=args.speed_mps,
-                   turn_speed_radps=args.turn_speed_radps, yardstick=not args.no_yardstick,
-                   max_room_m2=args.max_room_m2)
+        options["robot_radius_m"] = 0.15 if grid.resolution_declared else None
+    elif args.robot_radius_m is not None:
+        from ..coverage.space import require_resolution
+
+        require_resolution(grid, "a robot radius in metres")  # its advice: --resolution, or --robot-radius
+    _in_cells_warning(args, grid)
+    announce(grid, not args.no_progress)
     orders = ("aco", "nn2opt", "yardstick") if args.order == "all" else (args.order,)
-    results = [cover(grid, start, order=o, **options) for o in orders]
+    results = []
+    for o in orders:
+        with StageProgress(STAGES, enabled=not args.no_progress, label="cover" if len(orders) == 1 else f"cover {o}") as bar:
+            results.append(cover(grid, start, order=o, progress=bar, **options))
+    best = best_of(results)
+    payload = best.to_dict() if len(results) == 1 else {"results": [r.to_dict() for r in results], "best": best.order}
+    write_outputs(args, grid, best, payload)
     if args.json:
-        out = results[0].to_dict() if len(results) == 1 else {"results": [r.to_dict() for r in results]}
-        print(json.dumps(out))
+        print(json.dumps(payload))
     else:
-        print(format_table(args.map, grid, results, radius_note))
-    _write_outputs(args, grid, min(results, key=lambda r: r.order_cost if r.order_cost is not None else math.inf))
+        print(format_table(args.map, grid, results, radius_note, best if len(results) > 1 else None))
     return 0
 
 
-def format_table(label: str, grid, results, radius_note: str = "") -> str:
-    """The header lines, one row per ordering, and each row's stage times.
+def write_outputs(args: argparse.Namespace, grid, result, payload: dict) -> None:
+    """The figure, animation, poses and JSON file, each written atomically (checked before planning).
+
+    Raises
+    ------
+    OutputWriteError
+        A file that cannot be written after all (a full disk); it is left as it was.
+    """
+    from ..outputs import write_text_atomic
+
+    if args.plot:
+        from ..viz.coverage import save_cover_figure
+
+        save_cover_figure(grid, result, args.plot, force=args.force)
+    if args.animate:
+        from ..viz.coverage import save_cover_animation
+
+        save_cover_animation(grid, result, args.animate, force=args.force)
+    if args.poses:
+        from ..coverage.poses import save_poses
+
+        save_poses(result, args.poses, thin=args.thin, tolerance_m=args.thin_tolerance_m, labels=True,
+                   force=args.force)
+    if args.json_out:
+        try:
+            write_text_atomic(args.json_out, json.dumps({"written_by": "antpath cover", **payload}) + "\n")
+        except OSError as exc:
+            raise OutputWriteError(f"cannot write --json-out {args.json_out}: {exc.strerror or exc}") from None
+
+
+def format_table(label: str, grid, results, radius_note: str = "", best=None) -> str:
+    """The header lines, one row per ordering (``*``: the best, written to the outputs), and
+    each row's stage times.
 
     Raises
     ------
     KeyError
         Never for results of :func:`antpath.coverage.cover`.
     """
+    from ..coverage.words import count, percent
+
     r0 = results[0]
     p, c = r0.parameters, r0.counts
+    metric = bool(p.get("resolution_declared", grid.resolution_declared))
+    unit = "m" if metric else "cells"
     start_note = " (default: nearest the map origin)" if p.get("start_is_default") else ""
+    rooms, zones = c.get("rooms", 0), c.get("zones", c.get("rooms", 0))
+    zoned = f", cleaned in {count(zones, 'zone')} of at most {p['max_room_m2']:g} {unit}^2" \
+        if zones != rooms and p.get("max_room_m2") else ""
+    scale = f"at {grid.resolution:g} m" if metric else "(no resolution: lengths in cells)"
     lines = [
-        f"map {label}: {grid.height}x{grid.width} cells at {grid.resolution:g} m",
-        f"robot radius {p['robot_radius_m']:.3g} m ({p['robot_radius_cells']:.3g} cells){radius_note}, "
-        f"tool {p['tool_width_m']:.3g} m, lanes every {p['lane_spacing_cells']} cells",
+        f"map {label}: {grid.height}x{grid.width} cells {scale}",
+        f"robot radius {p['robot_radius_m']:.3g} {unit} ({p['robot_radius_cells']:.3g} cells){radius_note}, "
+        f"tool {p['tool_width_m']:.3g} {unit}, lanes every {p['lane_spacing_cells']:g} cells",
         f"dock {r0.start[0]},{r0.start[1]}{start_note}",
-        f"rooms {c['rooms']}, cells {c['cells']}, lanes {c['lanes']}, ordering nodes {c['nodes']}; "
-        f"sweepable {c['sweepable']} of {c['free']} free cells "
-        f"({c['sweepable'] * grid.resolution ** 2:.1f} m^2)",
+        f"{count(rooms, 'room')}{zoned}; {count(c.get('cells', 0), 'cell')}, {count(c.get('lanes', 0), 'lane')}, "
+        f"{count(c.get('nodes', 0), 'ordering node')}; sweepable {c['sweepable']} of {c['free']} free cells "
+        f"({c['sweepable'] * grid.resolution ** 2:.1f} {unit}^2, {percent(c['sweepable'] / max(c['free'], 1))} %)",
         "",
-        f"{'order':<16} {'coverage %':>10} {'length m':>9} {'exec s':>8} {'order cost':>10} "
-        f"{'yardstick':>9} {'gap %':>6} {'seconds':>8}",
+        f"{'order':<17} {'coverage %':>10} {'of free %':>9} {'length ' + unit:>12} {'exec s':>8} {'order cost':>10} "
+        f"{'yardstick':>9} {'gap %':>6} {'seconds':>8} {'ystick s':>8}",
     ]
     for r in results:
         gap = "-" if r.order_gap is None else f"{100 * r.order_gap:.2f}"
         ys = "-" if r.yardstick_cost is None else f"{r.yardstick_cost:.2f}"
-        lines.append(f"{r.order:<16} {100 * r.coverage:>10.2f} {r.length_m:>9.1f} {r.execution_s:>8.0f} "
-                     f"{r.order_cost:>10.2f} {ys:>9} {gap:>6} {r.seconds:>8.2f}")
+        ys_s = f"{r.stage_seconds.get('yardstick', 0.0):.2f}" if r.yardstick_cost is not None else "-"
+        mark = "  *" if r is best else ""
+        lines.append(f"{r.order:<17} {percent(r.coverage):>10} {percent(r.coverage_free):>9} {r.length_m:>12.1f} "
+                     f"{r.execution_s:>8.0f} {r.order_cost:>10.2f} {ys:>9} {gap:>6} {r.seconds:>8.2f} {ys_s:>8}{mark}")
+    if best is not None:
+        lines.append("* the lowest execution time: the plan written to the output files")
     lines.append("")
     for r in results:
         stages = ", ".join(f"{k} {v:.3f}" for k, v in r.stage_seconds.items())
         lines.append(f"stages {r.order} (s): {stages}; compile {r.compile_seconds:.2f}")
     return "\n".join(lines)
-
-
-def _check_outputs(args: argparse.Namespace) -> None:
-    """Refuse an output path that is one of the inputs (the map or a mask)."""
-    inputs = {Path(x).resolve() for x in (args.map, args.keepout, args.rooms) if x and Path(x).exists()}
-    for option in ("plot", "animate", "poses"):
-        target = getattr(args, option)
-        if target and Path(target).resolve() in inputs:
-            raise OutputExists(f"--{option} {target} is an input of this run; antpath never overwrites its inputs")
-
-
-def _write_outputs(args: argparse.Namespace, grid, result) -> None:
-    if args.plot:
-        from ..viz.coverage import save_cover_figure
-
-        save_cover_figure(grid, result, args.plot)
-    if args.animate:
-        from ..viz.coverage import save_cover_animation
-
-        save_cover_animation(grid, result, args.animate)
-    if args.poses:
-        from ..coverage.poses import save_poses
-
-        save_poses(result, args.poses)

@@ -29,6 +29,7 @@ import numpy as np
 
 from ..coverage.generate import generate_floorplan, save_floorplan
 from ..errors import InvalidParameter
+from .cover import number, whole
 from .numbers import ascii_int
 
 DESCRIPTION = """\
@@ -92,11 +93,11 @@ def add_parser(subparsers: Any) -> None:
         epilog=EPILOG,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    f.add_argument("--seed", type=int, required=True, metavar="N", help="random seed (same seed, same files)")
+    f.add_argument("--seed", type=whole, required=True, metavar="N", help="random seed (same seed, same files)")
     f.add_argument("--out", required=True, metavar="FILE.yaml", help="the map's YAML (its .pgm goes beside it)")
-    f.add_argument("--width-m", type=float, default=14.0, metavar="M", help="map width in metres (default 14)")
-    f.add_argument("--height-m", type=float, default=10.0, metavar="M", help="map height in metres (default 10)")
-    f.add_argument("--resolution", type=float, default=0.05, metavar="M",
+    f.add_argument("--width-m", type=number, default=14.0, metavar="M", help="map width in metres (default 14)")
+    f.add_argument("--height-m", type=number, default=10.0, metavar="M", help="map height in metres (default 10)")
+    f.add_argument("--resolution", type=number, default=0.05, metavar="M",
                    help="metres per cell, 0.01-0.1 (default 0.05)")
     f.add_argument("--rooms", default="3,7", metavar="MIN,MAX", help="number of rooms (default 3,7)")
     f.add_argument("--no-furniture", action="store_true", help="empty rooms")

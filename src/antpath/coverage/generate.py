@@ -107,7 +107,8 @@ class FloorPlan:
 
 # -- parameters ------------------------------------------------------------------------
 def _metres(value: Any, name: str, low: float, high: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
+            or not math.isfinite(value):
         raise InvalidParameter(f"{name} must be a finite number, got {value!r}")
     if not low <= value <= high:
         raise InvalidParameter(f"{name} must lie between {low:g} and {high:g}, got {value:g}")

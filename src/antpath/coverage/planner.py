@@ -34,7 +34,9 @@ from .evaluate import evaluate, path_length_cells
 from .lanes import lane_spacing
 from .order.instance import OrderResult
 from .order.nn2opt import nearest_neighbour
+from .order.yardstick import BUDGET_S as YARDSTICK_BUDGET_S
 from .pipeline import Chain, RoomProblem, anchor, room_tour, solve, tour_distances
+from .public import public_edge
 from .result import CoverResult
 from .rooms import MAX_ROOM_M2, segment_rooms
 from .space import configuration_space
@@ -47,11 +49,14 @@ ORDERS = ("aco", "nn2opt", "yardstick", "best", "greedy")
 
 
 class _Clock:
-    def __init__(self) -> None:
+    def __init__(self, progress=None) -> None:
         self.seconds = {s: 0.0 for s in STAGES}
+        self.progress = progress  # called with the stage's name as each stage starts
 
     @contextmanager
     def __call__(self, stage: str):
+        if self.progress is not None:
+            self.progress(stage)
         t0 = time.perf_counter()
         try:
             yield
@@ -59,16 +64,18 @@ class _Clock:
             self.seconds[stage] = self.seconds.get(stage, 0.0) + time.perf_counter() - t0
 
 
+@public_edge
 def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, tool_width_m=None,
           tool_width=None, keepout=None, rooms="auto", sweep_angle="auto", edges: bool = True,
           order: str = "aco", seed: int | None = None, lane_overlap_m: float = 0.0, speed_mps: float = 0.3,
           turn_speed_radps: float = 0.52, yardstick: bool = True, max_room_m2: float | None = MAX_ROOM_M2,
-          mopup: bool = True, **order_parameters) -> CoverResult:
+          mopup: bool = True, yardstick_budget_s: float | None = YARDSTICK_BUDGET_S, progress=None,
+          **order_parameters) -> CoverResult:
     """Plan a cleaning path over every reachable cell of ``grid``, from the dock and back.
 
     Parameters
     ----------
-    grid : GridMap
+    grid : GridMap, or an array-like as :func:`antpath.plan` takes
     start : (row, col), optional
         The dock; default: see :func:`antpath.coverage.space.configuration_space`.
     robot_radius_m, robot_radius, tool_width_m, tool_width : float
@@ -98,6 +105,8 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     yardstick : bool
         Solve every instance with the yardstick too (``yardstick_cost``; its time is
         ``stage_seconds["yardstick"]``, outside ``seconds``).
+    yardstick_budget_s, progress
+        The yardstick's seconds in all (10; None: no limit), a hook called with each stage's name.
     **order_parameters
         Passed to the ordering solver (colony size, iterations, ...).
 
@@ -108,8 +117,8 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     Raises
     ------
     InvalidParameter
-        For an unknown order or sweep angle, or non-positive speeds.
-    StartNotReachable, NothingAdmissible, KeepoutMismatch, RoomLabelsMismatch, OutsideMap
+        For an unknown order or sweep angle, or any option out of its range (before any work).
+    StartNotReachable, NothingAdmissible, KeepoutMismatch, RoomLabelsMismatch, OutsideMap, MapTooLarge
 
     Examples
     --------
@@ -120,7 +129,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     ((5, 5), 1, 1.0)
     """
     angles, warm = _check(order, sweep_angle, speed_mps, turn_speed_radps), ensure_compiled()
-    clock = _Clock()
+    clock = _Clock(progress)
     t_start = time.perf_counter()
     with clock("space"):
         space = configuration_space(grid, start, robot_radius=robot_radius, robot_radius_m=robot_radius_m,

@@ -79,6 +79,11 @@ class CoverResult:
     # the rooms' ordering problems (GTSPInstance), in visiting order: re-solve them to compare
     # orderings on the very same instances (benchmarks/coverage.py --ablation)
     instances: Any = field(default=None, repr=False)
+    # free floor no plan can clean, largest first (antpath.coverage.reach.Unreachable.to_dict():
+    # area_m2, cell, xy, reason, fits_robot, rooms, opening_m)
+    unreachable: list[dict] = field(default_factory=list)
+    # what the user should know (the robot reaches little, a tool wider than the robot), one line each
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def order_gap(self) -> float | None:
@@ -116,6 +121,8 @@ class CoverResult:
             "map": self.map_name,
             "counts": self.counts,
             "parameters": self.parameters,
+            "unreachable": self.unreachable,
+            "warnings": self.warnings,
         }
         if self.history is not None:
             out["history"] = self.history

@@ -26,6 +26,7 @@ Examples
 
 from __future__ import annotations
 
+from contextvars import ContextVar
 from pathlib import Path
 
 import numpy as np
@@ -35,9 +36,12 @@ from ..errors import InvalidMap, InvalidParameter, RoomLabelsMismatch
 from .space import FOUR, Space
 
 #: rooms above this area are cleaned zone by zone (see :func:`segment_rooms`)
-MAX_ROOM_M2 = 60.0
+MAX_ROOM_M2 = 150.0
 #: ... but zones hold at least this many cells
 MIN_ZONE_CELLS = 20_000
+#: where :func:`segment_rooms` records its space and its rooms before they are cut into zones,
+#: for the report at the public edge of ``cover`` (:mod:`antpath.coverage.public`); None: nowhere
+RECORD: ContextVar[dict | None] = ContextVar("antpath_rooms_record", default=None)
 
 
 def segment_rooms(space: Space, rooms="auto", *, door_width_m: float = 1.0, min_room_m2: float = 1.0,
@@ -77,19 +81,25 @@ def segment_rooms(space: Space, rooms="auto", *, door_width_m: float = 1.0, min_
     """
     reachable = space.reachable
     res = space.grid.resolution
+    given = None
     if isinstance(rooms, str) and rooms == "auto":
         labels = _watershed(space, door_width_m / 2 / res)
     elif isinstance(rooms, str) and rooms == "none":
         labels = reachable.astype(np.int64)
     elif isinstance(rooms, (str, Path, np.ndarray, list)):
-        labels = _given(rooms, space)
+        labels = given = _given(rooms, space)
     else:
         raise InvalidParameter(f"rooms must be 'auto', 'none', a labels image path or an int array, got {rooms!r}")
     min_cells = max(1, int(round(min_room_m2 / res**2)))
     labels = _merge_small(_split_pieces(np.where(reachable, labels, 0)), min_cells)
+    record = RECORD.get()
+    if record is not None:  # the rooms as found, before any zones: "1 room in 8 zones"
+        record.update(space=space, rooms=labels, given=given)
     if max_room_m2 is not None:
         # never below MIN_ZONE_CELLS: the zones bound the work, maps without a metric scale too
         labels = _zones(labels, max(MIN_ZONE_CELLS, 4 * min_cells, int(round(max_room_m2 / res**2))), min_cells)
+    if record is not None:
+        record["zones"] = int(labels.max())
     return labels
 
 

@@ -119,10 +119,16 @@ def load_keepout(source, like: GridMap) -> np.ndarray:
     ``source`` is a Nav2 keepout YAML + PGM (its occupied cells are forbidden; unknown cells
     are not), any map file antpath reads, a :class:`GridMap`, or a boolean array.
 
+    Nav2's keepout filter places a mask by its own resolution and origin, so a mask that
+    declares either differently from the map (a mask of the same pixel size drawn at another
+    scale, or shifted) would forbid other places than Nav2 does: it is refused, as is a Nav2
+    *speed* mask (``mode: scale``: its grey levels are speed limits and it forbids nothing).
+
     Raises
     ------
     KeepoutMismatch
-        When the mask's shape differs from the map's.
+        When the mask's shape, resolution or origin differs from the map's, or it is a
+        Nav2 speed mask.
     InvalidMap
         When the file cannot be read.
 
@@ -133,20 +139,30 @@ def load_keepout(source, like: GridMap) -> np.ndarray:
     >>> mask = load_keepout(np.eye(2, dtype=bool), like=GridMap(np.zeros((2, 2), bool)))
     >>> mask.tolist()
     [[True, False], [False, True]]
+    >>> load_keepout(GridMap(np.eye(2, dtype=bool), resolution=0.1), like=GridMap(np.zeros((2, 2), bool), 0.05))
+    Traceback (most recent call last):
+    ...
+    antpath.errors.KeepoutMismatch: keepout mask is 0.1 m per cell with origin (0, 0) but the map is 0.05 m per cell ...
     """
     from ..io import load_map
 
-    name = "keepout mask"
+    name, placed = "keepout mask", None
     if isinstance(source, GridMap):
-        mask = source.blocked
+        mask, placed = source.blocked, source if source.resolution_declared else None
     elif isinstance(source, (str, Path)):
         name = f"keepout mask {source}"
         suffix = Path(source).suffix.lower()
         if suffix in (".yaml", ".yml"):
             from ..io import ros
 
+            if ros.read_ros_yaml(Path(source))["mode"] == "scale":
+                raise KeepoutMismatch(
+                    f"{name} is a Nav2 speed mask (mode: scale: its grey levels are speed limits) and forbids "
+                    "no cell; give the keepout mask (mode trinary, occupied = forbidden), or drop --keepout"
+                )
             # a Nav2 keepout filter forbids its occupied cells; unknown grey is allowed
-            mask = ros.load_ros(Path(source), unknown_as_free=True).blocked
+            placed = ros.load_ros(Path(source), unknown_as_free=True)
+            mask = placed.blocked
         else:
             mask = load_map(source).blocked
     else:
@@ -160,7 +176,26 @@ def load_keepout(source, like: GridMap) -> np.ndarray:
             f"{name} is {mask.shape[0]}x{mask.shape[1] if mask.ndim > 1 else 1} but the map is "
             f"{like.height}x{like.width}; a keepout mask must have the map's geometry"
         )
+    if placed is not None and like.resolution_declared:
+        _check_placement(name, placed, like)
     return np.array(mask, dtype=bool)
+
+
+def _check_placement(name: str, mask: GridMap, like: GridMap) -> None:
+    """Refuse a mask whose resolution or origin differs from the map's (by more than a micrometre)."""
+    same_scale = math.isclose(mask.resolution, like.resolution, rel_tol=1e-6)
+    same_origin = all(abs(a - b) <= 1e-6 for a, b in zip(mask.origin, like.origin))
+    if same_scale and same_origin:
+        return
+
+    def where(g: GridMap) -> str:
+        return f"{g.resolution:g} m per cell with origin ({g.origin[0]:g}, {g.origin[1]:g})"
+
+    raise KeepoutMismatch(
+        f"{name} is {where(mask)} but the map is {where(like)}; Nav2 places a mask by its own resolution "
+        "and origin, so its zones would land elsewhere: draw the mask on the map's grid (its size, "
+        "resolution and origin)"
+    )
 
 
 def configuration_space(
@@ -218,6 +253,10 @@ def configuration_space(
     admissible = clearance > radius + 1e-9
     if not admissible.any():
         best = float(clearance.max())
+        if best == 0.0:
+            what = "the map and the keepout mask leave" if keepout is not None else "the map has"
+            raise NothingAdmissible(f"{what} no free cell: every cell is blocked or forbidden; check the map "
+                                    "(a ROS map's unknown grey counts as blocked)")
         raise NothingAdmissible(
             f"a robot radius of {_both(grid, radius)} leaves no admissible cell: the widest free spot has "
             f"{_both(grid, best)} of clearance; use a radius below {_both(grid, best)}"

@@ -18,6 +18,13 @@
   it, and then the result can depend on the machine's speed and load: not bit for bit.
 - The result is the best of those and nn2opt, so the yardstick is never worse than the
   baseline. It is a strong heuristic, not a bound: the colony can beat it.
+- **A time budget over a whole plan** (:func:`budget`; ``cover(yardstick_budget_s=...)``,
+  default :data:`BUDGET_S`): inside the block every yardstick solve shares the budget. Each
+  instance's OR-tools searches get at most an even share of what is left (the time left
+  over the instances still to come, when the block knows how many), and once the budget is
+  spent an instance gets its Held-Karp optimum only if it fits, else nn2opt alone
+  (``parameters["budget_spent"]``). A Held-Karp solve that has started runs to its end
+  (about 1.5 s at most), so the budget can be overrun by that much.
 
 Examples
 --------
@@ -30,7 +37,12 @@ Examples
 
 from __future__ import annotations
 
+import math
 import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -47,6 +59,64 @@ UNREACHABLE = 10**12
 SOLUTION_LIMIT = 500
 #: ... or this many seconds, whichever comes first
 TIME_LIMIT_S = 10.0
+#: default wall time the yardstick may take over one plan (``cover(yardstick_budget_s=...)``)
+BUDGET_S = 10.0
+
+
+@dataclass
+class Budget:
+    """The yardstick's time over one plan: the limit, what is used, what fell back to nn2opt."""
+
+    seconds: float  # the limit (inf: none)
+    expected: int | Callable[[], int | None] | None = None  # instances in all, when known (or who knows)
+    used: float = 0.0  # seconds the yardstick's solves took so far
+    solves: int = 0
+    spent: int = 0  # instances solved after the budget ran out (exact if it fits, else nn2opt)
+
+    def left(self) -> float:
+        return self.seconds - self.used
+
+    def share(self) -> float:
+        """Seconds this instance's OR-tools searches may take: an even share of what is left."""
+        expected = self.expected() if callable(self.expected) else self.expected
+        to_come = max(1, expected - self.solves + 1) if expected else 1
+        return max(self.left(), 0.0) / to_come
+
+
+_BUDGET: ContextVar[Budget | None] = ContextVar("antpath_yardstick_budget", default=None)
+
+
+@contextmanager
+def budget(seconds: float | None, expected=None) -> Iterator[Budget]:
+    """Within the block, every :func:`solve_yardstick` shares ``seconds`` of wall time (None: no limit).
+
+    ``expected``: how many instances the block will solve (an int, or a function asked when
+    an instance starts), so each gets an even share of what is left; by default an
+    instance may use all of it.
+
+    Raises
+    ------
+    Nothing of its own.
+
+    Examples
+    --------
+    >>> from antpath.coverage.order.generate import random_instance
+    >>> with budget(0.0) as b:
+    ...     r = solve_yardstick(random_instance(seed=3, n_clusters=25))
+    >>> r.method, r.parameters["budget_spent"], b.spent
+    ('yardstick-nn2opt', True, 1)
+    """
+    b = Budget(math.inf if seconds is None else float(seconds), expected)
+    token = _BUDGET.set(b)
+    try:
+        yield b
+    finally:
+        _BUDGET.reset(token)
+
+
+def current_budget() -> Budget | None:
+    """The budget of the enclosing :func:`budget` block (None outside one)."""
+    return _BUDGET.get()
 
 
 def exact_fits(instance: GTSPInstance) -> bool:
@@ -142,6 +212,8 @@ def solve_yardstick(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT
 
     The two searches start from OR-tools' own construction and from the nn2opt tour, each
     with ``solution_limit`` and half of ``time_limit_s`` (neither start wins everywhere).
+    Inside a :func:`budget` block the time limit is at most this instance's share of it,
+    and once the budget is used up OR-tools is not run at all.
     ``method`` says which tour won: ``yardstick-exact``, ``yardstick-ortools`` or
     ``yardstick-nn2opt`` (OR-tools did not beat the baseline).
 
@@ -157,20 +229,36 @@ def solve_yardstick(instance: GTSPInstance, solution_limit: int = SOLUTION_LIMIT
     >>> r.method in ("yardstick-ortools", "yardstick-nn2opt"), r.optimal
     (True, False)
     """
+    plan_budget, t_start = current_budget(), time.perf_counter()
+    if plan_budget is None:
+        return _solve_yardstick(instance, solution_limit, time_limit_s, False)
+    spent = plan_budget.left() <= 0
+    plan_budget.solves += 1
+    plan_budget.spent += spent
+    # OR-tools' limit (split over its two searches): an even share of the budget left
+    try:
+        return _solve_yardstick(instance, solution_limit, min(time_limit_s, plan_budget.share()), spent)
+    finally:
+        plan_budget.used += time.perf_counter() - t_start
+
+
+def _solve_yardstick(instance: GTSPInstance, solution_limit: int, time_limit_s: float, spent: bool) -> OrderResult:
     if exact_fits(instance):
         result = solve_exact(instance)
         result.method = "yardstick-exact"
+        result.parameters = {**(result.parameters or {}), "budget_spent": spent}
         return result
     baseline = solve_nn2opt(instance)
     t0 = time.perf_counter()
     method, tour, cost = "yardstick-nn2opt", baseline.tour, baseline.cost
-    for start in (None, baseline.tour):
-        found = ortools_tour(instance, solution_limit, time_limit_s / 2, start)
+    for start in (None, baseline.tour) if not spent else ():
+        found = ortools_tour(instance, solution_limit, max(time_limit_s / 2, 0.01), start)
         if found is not None:
             found = local_search(instance, found)
             if instance.tour_cost(found) < cost - 1e-9:
                 method, tour, cost = "yardstick-ortools", found, instance.tour_cost(found)
     seconds = time.perf_counter() - t0 + baseline.seconds
-    parameters = {"solution_limit": solution_limit, "time_limit_s": time_limit_s, "scale": SCALE}
+    parameters = {"solution_limit": solution_limit, "time_limit_s": time_limit_s, "scale": SCALE,
+                  "budget_spent": spent}
     return OrderResult(method, tour, cost, seconds, compile_seconds=baseline.compile_seconds,
                        parameters=parameters)
