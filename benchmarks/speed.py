@@ -1,14 +1,23 @@
-"""Speed of the colony engine against the per-ant Python loop that peer projects use.
+"""Speed of the colony engine: nanoseconds per ant step by map size and threads.
 
-A plain script, not a test: it prints a table. For each map (demo20, demo30, a 256x256
-random map) at Table 1's parameters (50 ants x 80 iterations), after warm-up:
-whole-run time, microseconds per ant walk, nanoseconds per ant step; and the same for a
-straightforward per-ant Python loop written below (same map, same heuristic, same ants;
-it runs fewer iterations on the big map and its per-walk figures are scaled), with the
-ratio. Compile time is measured in fresh processes: cold (empty numba cache) and warm
-(loading the cache).
+A plain script, not a test: it prints tables. For each map at Table 1's parameters (50 ants
+x 80 iterations, corner to corner, after a warm-up run), the median over seeds of the
+whole-run time and of nanoseconds per ant step, with 1 and 2 threads (``plan(threads=)``;
+the result is the same for any thread count, which the script checks too). Maps:
 
-    python benchmarks/speed.py [--repeats 5] [--python-iterations 80]
+- ``demo30``, the paper's 30 x 30 grid, the yardstick of the ratio column;
+- ``random N`` (N = 256, 512, 1024): 20 % of the cells blocked at random. The ants of the
+  paper's rules deadlock after 10-30 steps on such maps (no ant arrives), so fixed per-run
+  and per-iteration costs weigh most here;
+- ``open N``: no obstacle; every ant walks until it arrives (hundreds to thousands of
+  steps), where walking both cores pays.
+
+``ratio`` is ns/step over demo30's (same algorithm and threads); ``x1 thread`` is the
+run time with 1 thread over this row's. Then the kernels' compile time (fresh processes:
+cold, empty numba cache; warm, loading it) and, with ``--python``, the per-ant Python loop
+that peer projects write, on demo30 and random 256.
+
+    python benchmarks/speed.py [--sizes 256,512,1024] [--threads 1,2] [--repeats 3] [--python]
 """
 
 from __future__ import annotations
@@ -29,12 +38,54 @@ from antpath.aco.presets import PRESETS
 from antpath.grid import MOVE_COST, GridMap
 
 TABLE1 = PRESETS["tiaco"]
+ALGORITHMS = ("aco", "tiaco")
 
 
-def random_map(size: int, density: float, seed: int) -> GridMap:
+def random_map(size: int, density: float, seed: int = 0) -> GridMap:
+    """A square map with ``density`` of its cells blocked at random; the corners free."""
     blocked = np.random.default_rng(seed).random((size, size)) < density
     blocked[0, 0] = blocked[-1, -1] = False
-    return GridMap(blocked, name=f"random{size}")
+    return GridMap(blocked, name=f"{'random' if density else 'open'} {size}")
+
+
+def measure(grid: GridMap, algorithm: str, threads: int, seeds: range) -> dict:
+    """Median run time, ns per ant step and steps per walk over ``seeds``; the paths, to compare."""
+    antpath.plan(grid, algorithm=algorithm, seed=0, iterations=2, threads=threads, optimum=False)  # warm-up
+    runs = [antpath.plan(grid, algorithm=algorithm, seed=s, threads=threads, optimum=False) for s in seeds]
+    walks = TABLE1.ants * TABLE1.iterations
+    return dict(
+        seconds=statistics.median(r.seconds for r in runs),
+        ns_step=statistics.median(r.seconds / sum(r.history["steps"]) * 1e9 for r in runs),
+        steps_walk=statistics.median(sum(r.history["steps"]) / walks for r in runs),
+        arrived=statistics.median(sum(r.history["arrived"]) / walks for r in runs),
+        paths=[r.path for r in runs],
+    )
+
+
+def speed_table(sizes: list[int], threads: list[int], repeats: int) -> None:
+    maps = [antpath.load_map("demo30")]
+    maps += [random_map(n, 0.2) for n in sizes] + [random_map(n, 0.0) for n in sizes]
+    header = (f"{'map':>11} {'algorithm':>9} {'threads':>7} {'run ms':>9} {'steps/walk':>10} {'arrived':>7} "
+              f"{'ns/step':>8} {'ratio':>6} {'x1 thread':>9}")
+    print(header)
+    print("-" * len(header))
+    yardstick: dict[tuple[str, int], float] = {}
+    for grid in maps:
+        name = grid.name if grid.name != "demo30.txt" else "demo30"
+        for algorithm in ALGORITHMS:
+            single: dict | None = None
+            for t in threads:
+                m = measure(grid, algorithm, t, range(repeats))
+                yardstick.setdefault((algorithm, t), m["ns_step"])
+                single = single or m
+                if m["paths"] != single["paths"]:
+                    raise SystemExit(f"{name} {algorithm}: {t} threads gave other paths than {threads[0]}")
+                print(f"{name:>11} {algorithm:>9} {t:>7} {m['seconds'] * 1e3:9.1f} {m['steps_walk']:10.1f} "
+                      f"{m['arrived']:7.0%} {m['ns_step']:8.1f} {m['ns_step'] / yardstick[algorithm, t]:6.2f} "
+                      f"{single['seconds'] / m['seconds']:8.2f}x", flush=True)
+    print("\nratio = ns/step over demo30's (same algorithm and threads); x1 thread = run time with "
+          f"{threads[0]} thread(s) over this row's. Same paths for every thread count: checked.")
+    print("Targets: 256^2 and 1024^2 within 1.5x demo30's ns/step; 2 threads >= 1.6x one thread on 512^2 and larger.")
 
 
 def python_colony(grid: GridMap, ants: int, iterations: int, seed: int):
@@ -86,6 +137,21 @@ def python_colony(grid: GridMap, ants: int, iterations: int, seed: int):
     return time.perf_counter() - t0, walks, steps, best
 
 
+def python_table(repeats: int) -> None:
+    """The compiled colony (1 thread) against the per-ant Python loop, basic ACO."""
+    header = f"{'map':>11} {'ns/step':>8} {'py ns/step':>11} {'speed-up':>9}"
+    print(header)
+    print("-" * len(header))
+    for grid, iterations in ((antpath.load_map("demo30"), 80), (random_map(256, 0.2), 2)):
+        ns_step = measure(grid, "aco", 1, range(repeats))["ns_step"]
+        py_seconds, _, py_steps, _ = python_colony(grid, TABLE1.ants, iterations, 0)
+        py_ns_step = py_seconds / max(py_steps, 1) * 1e9
+        name = grid.name if grid.name != "demo30.txt" else "demo30"
+        print(f"{name:>11} {ns_step:8.1f} {py_ns_step:11.1f} {py_ns_step / ns_step:8.0f}x", flush=True)
+    print("speed-up = Python loop ns/step / compiled ns/step, same map, ants and heuristic "
+          "(the loop runs 2 iterations on random 256).")
+
+
 def compile_seconds() -> tuple[float, float]:
     """(cold compile, warm cache load) of the kernels, each in a fresh process."""
     code = "from antpath.aco.colony import ensure_compiled; print(ensure_compiled())"
@@ -96,38 +162,25 @@ def compile_seconds() -> tuple[float, float]:
     return runs[0], runs[1]
 
 
+def _numbers(text: str) -> list[int]:
+    return [int(part) for part in text.split(",") if part.strip()]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--repeats", type=int, default=5, help="colony runs per map (median is reported)")
-    parser.add_argument("--python-iterations", type=int, default=80,
-                        help="iterations of the Python loop on the small maps (the 256x256 map runs 2)")
+    parser.add_argument("--sizes", type=_numbers, default=[256, 512, 1024], help="map sizes besides demo30")
+    parser.add_argument("--threads", type=_numbers, default=[1, 2], help="thread counts (the first is the baseline)")
+    parser.add_argument("--repeats", type=int, default=3, help="seeds per row (medians are reported)")
+    parser.add_argument("--python", action="store_true", help="also time the per-ant Python loop")
+    parser.add_argument("--no-compile", action="store_true", help="skip the compile-time line")
     args = parser.parse_args()
-
-    cold, warm = compile_seconds()
-    print(f"kernel compile: {cold:.2f} s cold (empty cache), {warm:.2f} s warm (cache load), once per process\n")
-    maps = [antpath.load_map("demo20"), antpath.load_map("demo30"), random_map(256, 0.2, 0)]
-    header = (f"{'map':>10} {'algorithm':>10} {'run ms':>9} {'us/walk':>8} {'ns/step':>8} "
-              f"{'steps/walk':>10} {'py us/walk':>11} {'py ns/step':>11} {'speed-up':>9}")
-    print(header)
-    print("-" * len(header))
-    for grid in maps:
-        for algorithm in ("aco", "tiaco"):
-            antpath.plan(grid, algorithm=algorithm, seed=0, iterations=2)  # warm-up
-            runs = [antpath.plan(grid, algorithm=algorithm, seed=s) for s in range(args.repeats)]
-            seconds = statistics.median(r.seconds for r in runs)
-            walks = TABLE1.ants * TABLE1.iterations
-            steps = statistics.median(sum(r.history["steps"]) for r in runs)
-            us_walk, ns_step = seconds / walks * 1e6, seconds / steps * 1e9
-            line = (f"{grid.name:>10} {algorithm:>10} {seconds * 1e3:9.2f} {us_walk:8.2f} {ns_step:8.1f} "
-                    f"{steps / walks:10.1f}")
-            if algorithm == "aco":
-                iterations = args.python_iterations if grid.n_cells < 10_000 else 2
-                py_seconds, py_walks, py_steps, _ = python_colony(grid, TABLE1.ants, iterations, 0)
-                py_us_walk, py_ns_step = py_seconds / py_walks * 1e6, py_seconds / max(py_steps, 1) * 1e9
-                line += f" {py_us_walk:11.1f} {py_ns_step:11.1f} {py_ns_step / ns_step:8.0f}x"
-            print(line, flush=True)
-    print("\nspeed-up = Python loop ns/step / compiled ns/step, same map, ants and heuristic.")
-    print("Targets: demo30 whole run < 50 ms; < 100 ns per ant step; >= 100x the Python loop.")
+    if not args.no_compile:
+        cold, warm = compile_seconds()
+        print(f"kernel compile: {cold:.2f} s cold (empty cache), {warm:.2f} s warm (cache load), once per process\n")
+    speed_table(args.sizes, args.threads, args.repeats)
+    if args.python:
+        print()
+        python_table(args.repeats)
 
 
 if __name__ == "__main__":

@@ -109,12 +109,14 @@ def empirical_step(moves, weight, cell, visited, q0, draws=20000, seed=3):
     out = kernel.WalkBuffers(
         np.zeros((draws, 2), np.int32), np.zeros((draws, 2), np.int8), np.zeros(draws, np.int64),
         np.zeros(draws, np.int64), np.zeros(draws, np.int64), np.zeros(draws, np.int8), np.zeros(draws, np.int64),
-        np.zeros(n_cells, np.int64),
+        np.zeros((1, n_cells), np.int32), np.zeros(draws), np.zeros(draws, np.int64),
     )
-    lazy = kernel.LazyTau(tau, np.zeros(n_cells, np.int64), np.array([[1.0, -math.inf, math.inf]]), 0)
+    current = np.full(n_cells, kernel.FIRST_EPOCH, np.int64)
+    lazy = kernel.LazyTau(tau, current, np.array([[1.0, -math.inf, math.inf, 0.0]] * 2), kernel.FIRST_EPOCH)
     rule = kernel.WalkRule(1.0, float(q0), False, 0.0, 0.0, 1)
-    kernel.construct_walks(kernel.WalkMap(table, np.ones_like(tau)), lazy, rule, cell, -1, draws, seed_state(seed),
-                           out, 0)
+    walk_map = kernel.WalkMap(table, np.ones_like(tau), np.ones(n_cells, np.uint8),
+                              kernel.Heuristic(1, 0, 1.0, True, False, False))  # every row ready: never evaluated
+    kernel.construct_walks(walk_map, lazy, rule, cell, -1, draws, np.uint64(seed_state(seed)[0]), 1, out)
     assert (out.length == 2).all(), "every ant takes exactly one step"
     return np.bincount(out.moves[:, 0], minlength=8) / draws
 
@@ -238,6 +240,6 @@ def test_pheromone_never_goes_below_its_floor():
     moves = np.array([[2, 2, 2, 0]], np.int8)
     pheromone = Pheromone(4, 1, 1e-3)
     pheromone.deposit(cells, moves, np.array([4]), np.array([0]), np.array([-5.0]))
-    assert pheromone.tau.min() < 0
+    assert pheromone.tau[:3].min() < 0  # the rows the deposit wrote (cell 3's is not written yet)
     pheromone.settle(0.5, 1e-6)
     assert pheromone.current().min() == 1e-6

@@ -53,7 +53,7 @@ def formula_6_schedule(history: dict, rho0, n_ta, n_tb, n_max, stagnation_a, sta
 SCHEDULE = dict(n_ta=3, n_tb=10, iterations=20, stagnation_a=2, stagnation_b=3)
 
 
-@pytest.mark.parametrize("seed", [3, 11])
+@pytest.mark.parametrize("seed", [3, 5])
 def test_rho_over_a_run_follows_formula_6_and_its_triggers(seed):
     grid = antpath.load_map("demo20")
     r = antpath.plan(grid, algorithm="tiaco", seed=seed, ants=8, **SCHEDULE)
@@ -240,7 +240,7 @@ def test_rho_over_a_run_of_one_ant_follows_formula_6():
 def test_iterations_without_arrivals_count_as_stagnant_and_never_as_worse():
     # one ant on the stub corridor deadlocks half the time; every arrived walk has the same length
     grid = stub_corridor()
-    r = antpath.plan(grid, (1, 0), (1, 6), algorithm="tiaco", seed=12, ants=1, beta=0.0, n_ta=1, n_tb=8,
+    r = antpath.plan(grid, (1, 0), (1, 6), algorithm="tiaco", seed=5, ants=1, beta=0.0, n_ta=1, n_tb=8,
                      iterations=24, stagnation_a=3, stagnation_b=50)
     arrived = r.history["arrived"]
     assert arrived[:2] == [0, 0], "the run must start with two iterations without an arrival"
@@ -426,12 +426,12 @@ def test_no_edge_ends_an_iteration_below_the_floor(preset):
 
 def test_mmas_evaporates_before_any_ant_arrives_and_bounds_a_one_move_walk():
     # iteration 1: the one ant deadlocks in the stub; an untouched edge keeps 0.9 tau_0
-    r, snapshots, _ = watch(stub_corridor(), (1, 0), (1, 6), "mmas", seed=12, ants=1, beta=0.0, iterations=3)
+    r, snapshots, _ = watch(stub_corridor(), (1, 0), (1, 6), "mmas", seed=5, ants=1, beta=0.0, iterations=3)
     assert r.history["arrived"][0] == 0
     tau0 = 10.0 / (0.1 * 6.0)  # Q / (rho * octile distance)
     assert snapshots[1][0, 0] == pytest.approx(0.9 * tau0, rel=1e-12)
     # the floor holds before any arrival too
-    _, floored, _ = watch(stub_corridor(), (1, 0), (1, 6), "mmas", seed=12, ants=1, beta=0.0, iterations=1,
+    _, floored, _ = watch(stub_corridor(), (1, 0), (1, 6), "mmas", seed=5, ants=1, beta=0.0, iterations=1,
                           tau_floor=1000.0)
     assert (floored[1] == 1000.0).all()
     # a one-move map: tau_max = Q / (rho L) = 100, tau_min = tau_max (1 - p) / (3 p) with p = p_best ** (1 / 1)

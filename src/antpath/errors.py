@@ -113,6 +113,10 @@ class RoomLabelsMismatch(AntpathError, ValueError):
     """A room labels image or array whose shape differs from the map's."""
 
 
+class MissingExtra(AntpathError, ImportError):
+    """An optional dependency is not installed (``optuna`` for ``antpath tune``); the message names the extra."""
+
+
 class CampaignLocked(CampaignError):
     """Another process holds the campaign's output folder (its lock file names the PID)."""
 

@@ -22,7 +22,7 @@ import numpy as np
 from scipy import ndimage
 
 from . import exact
-from .aco.config import ColonyConfig
+from .aco.config import ColonyConfig, check_threads
 from .aco.presets import PRESETS
 from .errors import AntpathWarning, GoalOccupied, InvalidParameter, NoPath, StartOccupied
 from .grid import Cell, GridMap, as_grid
@@ -165,8 +165,16 @@ def _yardstick(grid: GridMap, start: Cell, goal: Cell, rule: dict[str, Any], res
     return truth.found
 
 
+def _exact(grid: GridMap, start: Cell, goal: Cell, rule: dict[str, Any], name: str) -> tuple[PlanResult, bool]:
+    """An exact planner's run, its own optimum; (result, whether a path exists)."""
+    exact.check_memory(grid.n_cells, name)
+    result = EXACT_PLANNERS[name](grid, start, goal, **rule)
+    result.optimal_length = result.length if result.found else None
+    return result, result.found
+
+
 def _colony(grid: GridMap, start: Cell, goal: Cell, rule: dict[str, Any], config: ColonyConfig, seed: int,
-            on_iteration: Any, optimum: bool, look: bool) -> tuple[PlanResult, bool | None]:
+            on_iteration: Any, optimum: bool, look: bool, threads: int = 1) -> tuple[PlanResult, bool | None]:
     """A colony run and, with ``optimum``, its yardstick; (result, whether a path exists).
 
     Without ``optimum`` a failed run leaves the answer unknown (None) unless ``look``
@@ -174,10 +182,10 @@ def _colony(grid: GridMap, start: Cell, goal: Cell, rule: dict[str, Any], config
     """
     from .aco.colony import check_run_memory, run_colony
 
-    check_run_memory(grid, config)  # before anything runs: refuse what cannot run at all
+    check_run_memory(grid, config, threads)  # before anything runs: refuse what cannot run at all
     if optimum:
         exact.check_memory(grid.n_cells, "astar")
-    result = run_colony(grid, start, goal, config, seed=seed, rule=rule, on_iteration=on_iteration)
+    result = run_colony(grid, start, goal, config, seed=seed, rule=rule, on_iteration=on_iteration, threads=threads)
     if not optimum:
         if result.found or not look:
             return result, True if result.found else None
@@ -199,6 +207,7 @@ def plan(
     raise_on_no_path: bool = False,
     on_iteration: Callable[..., None] | None = None,
     optimum: bool = True,
+    threads: int = 1,
     **parameters: Any,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` (default: top-left to bottom-right corner).
@@ -221,6 +230,8 @@ def plan(
     optimum : bool
         Colonies: the exact optimum beside the result (one A* after the run, timed in
         ``result.optimum_seconds``); False skips it. Exact planners are their own optimum.
+    threads : int
+        Colonies: walk each iteration's ants on this many threads (0: every core); the same result for any number.
     **parameters
         Colony parameters (``ants``, ``iterations``, ``alpha``, ``beta``, ``rho``, ...).
 
@@ -240,9 +251,8 @@ def plan(
     OutsideMap, StartOccupied, GoalOccupied
         Start or goal outside the map or blocked (after inflation: with the nearest clear cell).
     InvalidParameter
-        An unknown algorithm, a bad seed or colony parameter, colony parameters for an exact
-        planner, a radius in cells and metres (or in metres without a resolution), corner
-        cutting under connectivity 4.
+        An unknown algorithm, a bad seed, thread count or colony parameter, colony parameters for an exact planner,
+        a radius in cells and metres (or in metres without a resolution), corner cutting under connectivity 4.
     InvalidMap
         An array that is not a 2-D grid of numbers or booleans.
     MapTooLarge
@@ -254,12 +264,10 @@ def plan(
     rule = _rule(connectivity, corner_cutting)
     name, config = _planner(algorithm, parameters, on_iteration)
     if config is None:
-        exact.check_memory(grid.n_cells, name)
-        result = EXACT_PLANNERS[name](grid, start, goal, **rule)
-        result.optimal_length = result.length if (exists := result.found) else None  # its own optimum
-    else:
+        result, exists = _exact(grid, start, goal, rule, name)
+    else:  # threads: checked here, 0 (every core) resolved by the colony
         result, exists = _colony(grid, start, goal, rule, config, resolve_seed(seed), on_iteration, optimum,
-                                 look=raise_on_no_path)
+                                 look=raise_on_no_path, threads=check_threads(threads))
     if not exists and raise_on_no_path:
         raise NoPath(f"no path joins start {start} and goal {goal} on this map")
     if result.found and not math.isfinite(result.length):  # pragma: no cover - guard

@@ -5,6 +5,18 @@ lets the kernel walk all ants (reading tau**alpha * eta**beta as they go),
 asks the evaporation schedule for rho and the deposit rule for the pheromone update,
 and records the iteration's statistics.
 
+Set-up costs what the ants walk, not the size of the map: the buffers are allocated
+zeroed (a big map's memory is mapped only where a walk writes), the heuristic and the
+pheromone of a cell are formed the first time an ant stands on it (:mod:`.kernel`), and
+what depends on the map alone (the neighbour table, the free cells) is built once per
+map and kept for every later run on it.
+
+``threads`` walks the ants of an iteration on that many numba threads. Each ant draws
+from its own stream (seed, iteration, ant), and the pheromone update runs after all walks
+in ant order, so a seed gives the same result, bit for bit, for any thread count. ACS's
+local update (``local_xi > 0``) changes the pheromone between one ant and the next, so
+those colonies always walk their ants one at a time.
+
 Examples
 --------
 >>> import antpath
@@ -18,11 +30,14 @@ Examples
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
-from collections.abc import Callable
+import weakref
+from collections.abc import Callable, Iterator
 from typing import Any, NamedTuple
 
+import numba
 import numpy as np
 
 from ..errors import InvalidParameter
@@ -32,7 +47,7 @@ from ..metrics import count_turns, octile, path_length
 from ..result import PlanResult
 from ..warmup import warm_once
 from . import kernel
-from .config import ColonyConfig
+from .config import ColonyConfig, check_threads
 from .pheromone import Pheromone
 from .rules import (
     ACSDeposit,
@@ -45,16 +60,25 @@ from .rules import (
     Walks,
 )
 
-#: peak bytes per cell of a run, walk buffers aside: tau and eta**beta (float64 x 8), the
-#: neighbour table (int32 x 8), step costs (float64 x 8), visited stamps and epochs, and
-#: the heuristic's temporaries while it is built (benchmarks/scaling.py measures them)
+#: bytes per cell of a run at most, walk buffers aside: tau and eta**beta (float64 x 8), the
+#: neighbour table (int32 x 8), step costs (float64 x 8), epochs, heuristic flags and one
+#: walker's taboo stamps; a bound, touched only where ants walk (benchmarks/scaling.py)
 BYTES_PER_CELL = 850
+#: bytes per cell for each walker (thread) beyond the first: its taboo stamps (int32)
+BYTES_PER_WALKER_CELL = 4
 #: bytes per walk slot: cell (int32) and move (int8), for every ant
 BYTES_PER_WALK_SLOT = 5
 
-def ensure_compiled() -> float:
-    """Load (or compile) the kernels once per process; return the seconds it took."""
-    return warm_once(__name__, _warm)
+
+def ensure_compiled(parallel: bool = False) -> float:
+    """Load (or compile) the kernels once per process; return the seconds it took.
+
+    ``parallel`` also loads the threaded walk kernel (compiled only for runs that use it).
+    """
+    seconds = warm_once(__name__, _warm)
+    if parallel:
+        seconds += warm_once(__name__ + ".parallel", _warm_parallel)
+    return seconds
 
 
 def _warm() -> None:
@@ -68,6 +92,67 @@ def _warm() -> None:
     # pragma: no mutate end
 
 
+def _warm_parallel() -> None:
+    """The threaded walk kernel once, on two ants."""
+    # pragma: no mutate start (a warm-up, as _warm)
+    grid = GridMap(np.zeros((1, 2), dtype=bool))
+    _run(grid, (0, 0), (0, 1), ColonyConfig(ants=2, iterations=2), 1, {}, threads=2)
+    # pragma: no mutate end
+
+
+def resolve_threads(threads: Any) -> int:
+    """The number of threads a run may walk its ants on: ``threads``, or every core for 0.
+
+    Every core is numba's thread pool (``NUMBA_NUM_THREADS``, the machine's cores by
+    default); more threads than that are allowed (chunks of ants share the pool) and
+    change nothing but speed.
+
+    Examples
+    --------
+    >>> resolve_threads(1), resolve_threads(0) >= 1
+    (1, True)
+
+    Raises
+    ------
+    InvalidParameter
+        When ``threads`` is not a whole number >= 0.
+    """
+    return check_threads(threads) or int(numba.config.NUMBA_NUM_THREADS)
+
+
+def walkers(config: ColonyConfig, threads: int) -> int:
+    """How many ants walk at once: ``threads`` (at most one per ant), 1 under ACS's local update."""
+    if config.local_xi > 0:  # the next ant must see the previous ant's local update
+        return 1
+    return max(1, min(int(threads), config.ants))
+
+
+@contextlib.contextmanager
+def numba_threads(n: int) -> Iterator[None]:
+    """numba's thread count set to ``n`` (within its pool) for the calling thread, then restored."""
+    if n <= 1:
+        yield
+        return
+    before = numba.get_num_threads()
+    numba.set_num_threads(min(n, numba.config.NUMBA_NUM_THREADS))
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
+
+
+#: free cells per map, counted once per map (maps are immutable)
+_FREE_CELLS: weakref.WeakKeyDictionary[GridMap, int] = weakref.WeakKeyDictionary()
+
+
+def free_cells(grid: GridMap) -> int:
+    """The number of free cells of ``grid``, counted on its first run and kept."""
+    n = _FREE_CELLS.get(grid)
+    if n is None:
+        n = _FREE_CELLS[grid] = int((~grid.blocked).sum())
+    return n
+
+
 def seed_state(seed: int) -> np.ndarray:
     """The kernel's one-word generator state for a seed (never zero)."""
     word = np.random.SeedSequence(seed).generate_state(1, dtype=np.uint64)
@@ -76,20 +161,21 @@ def seed_state(seed: int) -> np.ndarray:
     return word
 
 
-def check_memory(n_cells: int, ants: int, max_steps: int) -> int:
+def check_memory(n_cells: int, ants: int, max_steps: int, walkers: int = 1) -> int:
     """Refuse up front a run that cannot fit in memory; return its bytes."""
-    need = n_cells * BYTES_PER_CELL + ants * (max_steps + 1) * BYTES_PER_WALK_SLOT
+    per_cell = BYTES_PER_CELL + (walkers - 1) * BYTES_PER_WALKER_CELL
+    need = n_cells * per_cell + ants * (max_steps + 1) * BYTES_PER_WALK_SLOT
     require(need, lambda need, budget: (
-        f"this run needs about {gib(need)} ({n_cells} cells x {BYTES_PER_CELL} bytes "
+        f"this run needs about {gib(need)} ({n_cells} cells x {per_cell} bytes "
         f"+ {ants} ants x {max_steps + 1} walk slots x {BYTES_PER_WALK_SLOT} bytes) but a run may use at most "
         f"{gib(budget)} ({budget_share()}); use a smaller map, fewer ants or a max_steps bound"))
     return need
 
 
-def check_run_memory(grid: GridMap, config: ColonyConfig) -> int:
+def check_run_memory(grid: GridMap, config: ColonyConfig, threads: int = 1) -> int:
     """:func:`check_memory` for a run of ``config`` on ``grid`` (called before anything else)."""
-    max_steps = config.max_steps or int((~grid.blocked).sum())
-    return check_memory(grid.n_cells, config.ants, max_steps)
+    max_steps = config.max_steps or free_cells(grid)
+    return check_memory(grid.n_cells, config.ants, max_steps, walkers(config, threads))
 
 
 #: evaporation name (ColonyConfig.evaporation) -> the schedule it builds
@@ -157,6 +243,7 @@ def run_colony(
     seed: int,
     rule: dict[str, Any] | None = None,
     on_iteration: Callable[[IterationView], None] | None = None,
+    threads: int = 1,
     **overrides: Any,
 ) -> PlanResult:
     """Run one colony from ``start`` to ``goal``; ``overrides`` change preset fields.
@@ -164,14 +251,17 @@ def run_colony(
     ``rule`` holds the move rule (``connectivity``, ``corner_cutting``).
     ``on_iteration``, if given, is called after every iteration with an
     :class:`IterationView` (for animations); it does not change the run.
+    ``threads`` walks each iteration's ants on that many threads (0: every core); the
+    result is the same for any number.
     """
     config = preset.with_overrides(**overrides) if overrides else preset
     # the default seed is drawn once, in antpath.plan(); a direct caller names one
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InvalidParameter(f"seed must be a non-negative whole number, got {seed!r}")
     seed = int(seed)
-    compile_seconds = ensure_compiled()
-    result = _run(grid, start, goal, config, seed, rule or {}, on_iteration)
+    threads = resolve_threads(threads)
+    compile_seconds = ensure_compiled(parallel=walkers(config, threads) > 1)
+    result = _run(grid, start, goal, config, seed, rule or {}, on_iteration, threads)
     result.compile_seconds = compile_seconds
     return result
 
@@ -187,9 +277,11 @@ class _Colony(NamedTuple):
     walk_rule: kernel.WalkRule
     tau: Pheromone
     out: kernel.WalkBuffers
-    rng_state: np.ndarray
+    seed_word: np.uint64
     schedule: Any
     deposit_rule: Any
+    walkers: int
+    construct: Callable[..., tuple[int, int, int, int, int]]  # the walk kernel: one ant at a time, or threads
 
 
 class _Record:
@@ -205,18 +297,30 @@ class _Record:
         self.stagnant = 0  # iterations since the best so far last improved
 
 
-def _setup(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict) -> _Colony:
-    """Allocate the run: heuristic, pheromone, rules, walk buffers (once, before iterating)."""
+def _setup(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict,
+           threads: int = 1, eager: bool = False) -> _Colony:
+    """Allocate the run: heuristic, pheromone, rules, walk buffers (once, before iterating).
+
+    Nothing here is O(cells) but what is kept per map: the buffers are zeroed lazily by the
+    system and filled where ants walk. ``eager`` fills the heuristic and pheromone of every
+    cell up front instead (the tests hold the two equal).
+    """
     moves = grid.neighbours(rule.get("connectivity", 8), rule.get("corner_cutting", False)).cells
     n_cells = grid.n_cells
-    n_free = int((~grid.blocked).sum())
+    n_free = free_cells(grid)
     max_steps = config.max_steps or n_free
-    check_memory(n_cells, config.ants, max_steps)
+    n_walkers = walkers(config, threads)
+    check_memory(n_cells, config.ants, max_steps, n_walkers)
     g = grid.index(goal)
-    eta_beta = np.empty((n_cells, 8))
-    kernel.fill_eta_beta(moves, grid.width, g, config.beta, config.distance == "goal", config.directional,
-                         config.direction_reading == "deviation", eta_beta)
+    heuristic = kernel.Heuristic(grid.width, g, float(config.beta), config.distance == "goal",
+                                 bool(config.directional), config.direction_reading == "deviation")
+    walk_map = kernel.WalkMap(moves, np.zeros((n_cells, 8)), np.zeros(n_cells, dtype=np.uint8), heuristic)
     tau0 = initial_pheromone(config, n_free, start, goal)
+    tau = Pheromone(n_cells, config.iterations, tau0)
+    if eager:
+        kernel.fill_eta_beta(moves, heuristic, walk_map.eta_beta)
+        walk_map.ready[:] = 1
+        tau.touch_all()
     walk_rule = kernel.WalkRule(float(config.alpha), float(config.q0), bool(config.backtrack), float(config.local_xi),
                                 float(tau0 if config.local_xi > 0 else 0.0), int(max_steps))
     ants = config.ants
@@ -225,45 +329,39 @@ def _setup(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: i
     out = kernel.WalkBuffers(
         np.empty((ants, max_steps + 1), dtype=np.int32), np.empty((ants, max_steps + 1), dtype=np.int8),
         np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64),
-        np.zeros(ants, dtype=np.int8), np.zeros(ants, dtype=np.int64), np.zeros(n_cells, dtype=np.int64),
+        np.zeros(ants, dtype=np.int8), np.zeros(ants, dtype=np.int64), np.zeros((n_walkers, n_cells), dtype=np.int32),
+        np.empty(ants), np.empty(ants, dtype=np.int64),
     )
     schedule, deposit_rule = _rules(config)
-    return _Colony(grid, config, grid.index(start), g, kernel.WalkMap(moves, eta_beta), walk_rule,
-                   Pheromone(n_cells, config.iterations, tau0), out, seed_state(seed), schedule, deposit_rule)
+    construct = kernel.construct_walks_parallel if n_walkers > 1 else kernel.construct_walks
+    return _Colony(grid, config, grid.index(start), g, walk_map, walk_rule, tau, out, seed_state(seed)[0],
+                   schedule, deposit_rule, n_walkers, construct)
 
 
-def _iterate(colony: _Colony, n: int, stamp: int, record: _Record, lengths: np.ndarray,
-             on_iteration: Callable[[IterationView], None] | None) -> int:
-    """Iteration ``n``: construct, evaporate and deposit, record; returns the next ant stamp."""
+def _iterate(colony: _Colony, n: int, record: _Record, on_iteration: Callable[[IterationView], None] | None) -> None:
+    """Iteration ``n``: construct, evaporate and deposit, record."""
     tau, out, config = colony.tau, colony.out, colony.config
-    lazy = kernel.LazyTau(tau.tau, tau.epoch, tau.settles, tau.now)
-    stamp = kernel.construct_walks(colony.walk_map, lazy, colony.walk_rule, colony.start, colony.goal,
-                                   config.ants, colony.rng_state, out, stamp)
-    arrived = np.flatnonzero(out.status == kernel.ARRIVED)
-    # the same sum as metrics.path_length, so reported lengths match the path bit for bit
-    np.add(out.n_straight, out.n_diagonal * kernel.SQRT2, out=lengths)
-    lengths[out.status != kernel.ARRIVED] = np.inf
-    iteration_best, k = math.inf, -1
-    if len(arrived):
-        k = int(arrived[np.argmin(lengths[arrived])])
-        iteration_best = float(lengths[k])
+    n_arrived, deadlocked, cells, retreats, k = colony.construct(
+        colony.walk_map, tau.lazy(), colony.walk_rule, colony.start, colony.goal, config.ants, colony.seed_word, n, out)
+    arrived = out.arrived[:n_arrived]
+    lengths = out.metric  # inf where the ant did not arrive
+    iteration_best = float(lengths[k]) if k >= 0 else math.inf
     if iteration_best < record.best_length:
         m = int(out.length[k])
         record.best = BestWalk(out.cells[k, :m].copy(), out.moves[k, :m].copy(), m, iteration_best)
         record.best_length, record.first_best, record.stagnant = iteration_best, n, 0
     else:
         record.stagnant += 1
-    worse = len(arrived) > 0 and iteration_best > record.best_length
+    worse = n_arrived > 0 and iteration_best > record.best_length
     rho = colony.schedule.rho(n, record.stagnant, worse)
     walks = Walks(out.cells, out.moves, out.length, lengths, arrived)
     colony.deposit_rule.update(tau, walks, record.best, rho, n, worse)
 
-    retreats = int(out.retreats.sum())
     for name, value in (
         ("best", iteration_best), ("best_so_far", record.best_length),
-        ("mean", float(lengths[arrived].mean()) if len(arrived) else math.nan), ("rho", float(rho)),
-        ("arrived", len(arrived)), ("deadlocked", int((out.status == kernel.DEADLOCKED).sum())),
-        ("steps", int(out.length.sum()) - config.ants + 2 * retreats), ("retreats", retreats),
+        ("mean", float(lengths[arrived].mean()) if n_arrived else math.nan), ("rho", float(rho)),
+        ("arrived", n_arrived), ("deadlocked", deadlocked),
+        ("steps", cells - config.ants + 2 * retreats), ("retreats", retreats),
     ):
         record.series[name].append(value)
     if on_iteration is not None:
@@ -272,7 +370,6 @@ def _iterate(colony: _Colony, n: int, stamp: int, record: _Record, lengths: np.n
         walk = [cell(int(c)) for c in out.cells[k, : out.length[k]]] if k >= 0 else []
         so_far = [] if record.best is None else [cell(int(c)) for c in record.best.cells]
         on_iteration(IterationView(n, tau.current(), walk, so_far, rho))
-    return stamp
 
 
 def _result(colony: _Colony, record: _Record, seed: int, seconds: float) -> PlanResult:
@@ -292,21 +389,22 @@ def _result(colony: _Colony, record: _Record, seed: int, seconds: float) -> Plan
         history={name: list(values) for name, values in record.series.items()},
         first_best_iteration=record.first_best,
     )
-    result.pheromone = colony.tau.current()
+    # the run's own lazy store: np.asarray(result.pheromone) brings every cell up to date when asked
+    result.pheromone = colony.tau
     return result
 
 
 def _run(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict,
-         on_iteration: Callable[[IterationView], None] | None = None) -> PlanResult:
+         on_iteration: Callable[[IterationView], None] | None = None, threads: int = 1,
+         eager: bool = False) -> PlanResult:
     """The colony loop proper (arguments already validated): setup, iterate, result."""
     t0 = time.perf_counter()
     if grid.index(start) == grid.index(goal):
-        check_memory(grid.n_cells, config.ants, config.max_steps or int((~grid.blocked).sum()))
+        check_run_memory(grid, config, threads)
         return _already_there(grid, start, config, seed, time.perf_counter() - t0)
-    colony = _setup(grid, start, goal, config, seed, rule)
+    colony = _setup(grid, start, goal, config, seed, rule, threads, eager)
     record = _Record()
-    lengths = np.empty(config.ants)
-    stamp = 0
-    for n in range(1, config.iterations + 1):
-        stamp = _iterate(colony, n, stamp, record, lengths, on_iteration)
+    with numba_threads(colony.walkers):
+        for n in range(1, config.iterations + 1):
+            _iterate(colony, n, record, on_iteration)
     return _result(colony, record, seed, time.perf_counter() - t0)

@@ -24,6 +24,8 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
+import numpy as np
+
 from ..errors import InvalidParameter
 from .heuristic import DIRECTION_READINGS, DISTANCES
 
@@ -134,6 +136,31 @@ class ColonyConfig:
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
+
+
+#: the most threads a run may ask for (more than the cores only splits the ants finer)
+MAX_THREADS = 1024
+
+
+def check_threads(threads: Any) -> int:
+    """A run's thread count, checked: a whole number from 0 (every core) to :data:`MAX_THREADS`.
+
+    Threads are not a colony parameter (the result does not depend on them), so they live
+    beside the config, in ``antpath.plan(threads=)``, not in it.
+
+    Examples
+    --------
+    >>> check_threads(2)
+    2
+
+    Raises
+    ------
+    InvalidParameter
+        When ``threads`` is not a whole number in that range.
+    """
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 0 <= threads <= MAX_THREADS:
+        raise InvalidParameter(f"threads must be a whole number from 0 (every core) to {MAX_THREADS}, got {threads!r}")
+    return int(threads)
 
 
 def _finite(name: str, value: Any) -> float:

@@ -3,22 +3,33 @@
 Every function here takes a few flat arrays (the neighbour table ``moves``, the
 pheromone ``tau`` and the heuristic ``eta_beta`` on directed edges, shape (cells, 8)),
 works in place on buffers the caller allocated once per run, and never validates,
-prints or allocates. Validation happens once, in :mod:`antpath.aco.colony`.
+prints or allocates more than a few words. Validation happens once, in
+:mod:`antpath.aco.colony`.
 
-Evaporation is lazy. Each iteration ends with a *settle*, tau <- clip(keep * tau, floor,
-ceiling) on every edge; instead of sweeping the whole map, the loop appends
-(keep, floor, ceiling) to ``settles`` and advances ``now``, and a cell's eight edges
-catch up on the settles they missed (``epoch[cell] + 1 .. now``) the first time an ant
-or a deposit touches the cell. The result is the same pheromone, bit for bit, as an
-eager sweep, but an iteration costs what its ants walk, not the size of the map.
-Weights tau**alpha * eta**beta are formed as the ant looks at a cell; ``eta**beta`` is
-fixed for a run and computed once.
+A run touches only the cells its ants walk, so its cost is what the ants walk, not the
+size of the map:
+
+- Evaporation is lazy. Each iteration ends with a *settle*, tau <- clip(keep * tau,
+  floor, ceiling) on every edge; instead of sweeping the whole map, the loop appends
+  (keep, floor, ceiling) to ``settles`` and advances ``now``, and a cell's eight edges
+  catch up on the settles they missed (``epoch[cell] + 1 .. now``) the first time an ant
+  or a deposit touches the cell. A cell never touched (``epoch`` 0) has no row yet: it
+  reads as the pristine value, tau_0 settled ``now`` times, kept in ``settles[:, 3]``.
+- The heuristic is filled cell by cell: ``eta_beta[cell]`` is computed the first time an
+  ant stands on the cell (``ready[cell]``), from the same formulas as
+  :func:`antpath.aco.heuristic.edge_heuristic`.
+
+Both give the same numbers, bit for bit, as an eager sweep (the tests hold them equal).
+
+Randomness comes from a xorshift64* generator. Ant ``k`` of iteration ``n`` draws from
+its own stream, started at ``ant_stream(seed_word, n, k)`` (a splitmix64 hash of the
+three), so a walk depends on the seed, the iteration and the ant, never on which thread
+walks it or how many ants another thread walked first. :func:`construct_walks` walks the
+ants one after another; :func:`construct_walks_parallel` walks them in ``chunks`` on
+numba threads (``prange``) and reads the shared pheromone and heuristic without writing
+them, computing a stale cell's values on the fly; both give the same walks.
 :mod:`antpath.aco.reference` holds the same steps in plain Python; the tests hold the
 two equal.
-
-Randomness comes from a xorshift64* generator whose one-word state the caller owns
-(``rng_state``), so a seed fixes every walk bit for bit, and the reference can replay
-the same stream.
 
 Examples
 --------
@@ -35,7 +46,7 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .heuristic import GOAL_DISTANCE_FLOOR, PHI_AT_GOAL, THETA_FLOOR_DEG
 
@@ -52,6 +63,20 @@ _M27 = np.uint64(27)
 _M11 = np.uint64(11)
 _MULT = np.uint64(0x2545F4914F6CDD1D)
 _INV53 = 1.0 / 9007199254740992.0  # 2**-53
+#: splitmix64's increment and multipliers (Steele, Lea and Flood 2014), for ant_stream
+GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_SM1 = np.uint64(0xBF58476D1CE4E5B9)
+_SM2 = np.uint64(0x94D049BB133111EB)
+_M30 = np.uint64(30)
+_M31 = np.uint64(31)
+_M32 = np.uint64(32)
+
+#: columns of ``settles``: the settle's keep, floor and ceiling, and the pristine value after it
+KEEP, FLOOR, CEILING, PRISTINE = 0, 1, 2, 3
+#: epoch of a cell no ant or deposit has touched (its tau row is not written yet)
+UNTOUCHED = 0
+#: epoch of a run before its first settle
+FIRST_EPOCH = 1
 
 
 @njit(cache=True, inline="always")
@@ -66,61 +91,166 @@ def next_uniform(rng_state):
 
 
 @njit(cache=True, inline="always")
+def ant_stream(seed_word, iteration, ant):
+    """The generator state ant ``ant`` of iteration ``iteration`` starts from (never zero).
+
+    splitmix64's finaliser of seed_word + (iteration * 2**32 + ant) * golden: distinct
+    (iteration, ant) pairs get distinct, well-mixed states.
+    """
+    z = seed_word + ((np.uint64(iteration) << _M32) | np.uint64(ant)) * GOLDEN
+    z = (z ^ (z >> _M30)) * _SM1
+    z = (z ^ (z >> _M27)) * _SM2
+    z = z ^ (z >> _M31)
+    if z == 0:  # xorshift's one fixed point
+        z = GOLDEN
+    return z
+
+
+@njit(cache=True, inline="always")
+def ant_stamp(iteration, n_ants, ant):
+    """The ant's taboo stamp, unique within a run (1, 2, ...), so ``visited`` never needs clearing."""
+    return (iteration - 1) * n_ants + ant + 1
+
+
+# -- lazy pheromone ---------------------------------------------------------------------
+@njit(cache=True, inline="always")
+def settled(t, settles, m):
+    """One edge after settle ``m``: clip(keep * t, floor, ceiling)."""
+    t = settles[m, KEEP] * t
+    if t < settles[m, FLOOR]:
+        t = settles[m, FLOOR]
+    elif t > settles[m, CEILING]:
+        t = settles[m, CEILING]
+    return t
+
+
+@njit(cache=True, inline="always")
 def catch_up(tau, epoch, settles, now, cell):
     """Apply to ``cell``'s edges the settles it missed, so its pheromone is current."""
-    for m in range(epoch[cell] + 1, now + 1):
-        keep = settles[m, 0]
-        floor = settles[m, 1]
-        ceiling = settles[m, 2]
+    if epoch[cell] == UNTOUCHED:
+        pristine = settles[now, PRISTINE]
         for d in range(8):
-            t = keep * tau[cell, d]
-            if t < floor:
-                t = floor
-            elif t > ceiling:
-                t = ceiling
-            tau[cell, d] = t
+            tau[cell, d] = pristine
+    else:
+        for m in range(epoch[cell] + 1, now + 1):
+            for d in range(8):
+                tau[cell, d] = settled(tau[cell, d], settles, m)
     epoch[cell] = now
 
 
+@njit(cache=True, inline="always")
+def current_row(tau, epoch, settles, now, cell, row):
+    """``cell``'s current pheromone into ``row``, writing nothing shared (catch_up's twin)."""
+    if epoch[cell] == UNTOUCHED:
+        for d in range(8):
+            row[d] = settles[now, PRISTINE]
+        return
+    for d in range(8):
+        t = tau[cell, d]
+        for m in range(epoch[cell] + 1, now + 1):
+            t = settled(t, settles, m)
+        row[d] = t
+
+
 @njit(cache=True)
-def catch_up_all(tau, epoch, settles, now, initial):
+def catch_up_all(tau, epoch, settles, now):
     """Bring every cell up to date (for the final pheromone a report draws).
 
-    A cell no ant or deposit ever touched (epoch -1) still holds ``initial`` on all its
-    edges, so its settled value is computed once and shared: a big map whose ants
-    walked a corner costs one pass, not one pass per settle.
+    A cell no ant or deposit ever touched takes the pristine value, computed once per
+    settle, so a big map whose ants walked a corner costs one pass, not one per settle.
     """
-    pristine = initial
-    for m in range(1, now + 1):
-        t = settles[m, 0] * pristine
-        if t < settles[m, 1]:
-            t = settles[m, 1]
-        elif t > settles[m, 2]:
-            t = settles[m, 2]
-        pristine = t
     for cell in range(tau.shape[0]):
-        if epoch[cell] < 0:
-            for d in range(8):
-                tau[cell, d] = pristine
-            epoch[cell] = now
-        else:
+        if epoch[cell] != now:
             catch_up(tau, epoch, settles, now, cell)
+
+
+# -- the heuristic, cell by cell --------------------------------------------------------
+class Heuristic(NamedTuple):
+    """What eta depends on besides the edge: the goal, beta and the reading of formulas 4-5."""
+
+    width: int
+    goal: int
+    beta: float
+    goal_distance: bool  # d = distance candidate -> goal (else the step length)
+    directional: bool  # formulas 4-5's directional factor
+    deviation: bool  # theta read as the deviation from the goal direction
+
+
+@njit(cache=True)
+def fill_eta_row(heuristic, moves, cell, row):
+    """eta**beta on ``cell``'s eight edges, the compiled twin of ``heuristic.edge_heuristic``.
+
+    Same formulas and constants (``heuristic`` module): d is the Euclidean distance from
+    the candidate j to the goal (``goal_distance``) or the step length; with
+    ``directional``, eta = 1 / (d + phi) with phi = 360 / theta (formulas 4-5), else
+    eta = 1 / max(d, GOAL_DISTANCE_FLOOR). 0 where there is no move.
+    """
+    width, goal, beta, goal_distance, directional, deviation = heuristic
+    gr = goal // width
+    gc = goal % width
+    # Table 1's beta = 7 is whole: repeated multiplication is several times cheaper than pow
+    whole = beta == np.floor(beta) and 0.0 <= beta <= 64.0
+    power = int(beta) if whole else 0
+    r = cell // width
+    c = cell % width
+    for d in range(8):
+        j = moves[cell, d]
+        if j < 0:
+            row[d] = 0.0
+            continue
+        jr = j // width
+        jc = j % width
+        if goal_distance:
+            dist = math.hypot(jr - gr, jc - gc)
+        else:
+            dist = SQRT2 if d & 1 else 1.0
+        if directional:
+            if j == goal:
+                phi = PHI_AT_GOAL
+            else:
+                back_r, back_c = r - jr, c - jc
+                ahead_r, ahead_c = gr - jr, gc - jc
+                cross = back_r * ahead_c - back_c * ahead_r
+                dot = back_r * ahead_r + back_c * ahead_c
+                theta = math.degrees(math.atan2(abs(cross), dot))
+                if deviation:
+                    theta = 180.0 - theta
+                phi = 360.0 / max(theta, THETA_FLOOR_DEG)
+            eta = 1.0 / (dist + phi)
+        else:
+            eta = 1.0 / max(dist, GOAL_DISTANCE_FLOOR)
+        if whole:
+            value = 1.0
+            for _ in range(power):
+                value *= eta
+            row[d] = value
+        else:
+            row[d] = eta**beta
+
+
+@njit(cache=True)
+def fill_eta_beta(moves, heuristic, out):
+    """eta**beta on every directed edge of the map at once (the eager fill; the walks fill lazily)."""
+    for cell in range(moves.shape[0]):
+        fill_eta_row(heuristic, moves, cell, out[cell])
 
 
 class WalkMap(NamedTuple):
     """The map as the ants see it: ``moves[i, d]`` (target cell or -1) and eta**beta per move."""
 
     moves: np.ndarray  # (cells, 8) int32
-    eta_beta: np.ndarray  # (cells, 8) float64
+    eta_beta: np.ndarray  # (cells, 8) float64, valid where ready
+    ready: np.ndarray  # (cells,) uint8: 1 once the cell's eta**beta row is filled
+    heuristic: Heuristic
 
 
 class LazyTau(NamedTuple):
     """Pheromone with lazy evaporation: tau, each cell's epoch, the settles so far, and ``now``."""
 
-    tau: np.ndarray  # (cells, 8) float64
-    epoch: np.ndarray  # (cells,) int64: settles applied to the cell (-1 = pristine)
-    settles: np.ndarray  # (iterations + 1, 3) float64: keep, floor, ceiling
-    now: int
+    tau: np.ndarray  # (cells, 8) float64, valid where epoch > 0
+    epoch: np.ndarray  # (cells,) int64: the epoch the cell's row is current at (0 = untouched)
+    settles: np.ndarray  # (iterations + 2, 4) float64: keep, floor, ceiling, pristine; row m ends epoch m - 1
+    now: int  # the current epoch: FIRST_EPOCH + settles so far
 
 
 class WalkRule(NamedTuple):
@@ -129,13 +259,13 @@ class WalkRule(NamedTuple):
     alpha: float
     q0: float  # ACS's exploitation probability (0 = formula 1 only)
     backtrack: bool
-    local_xi: float  # ACS's local update (0 = none)
+    local_xi: float  # ACS's local update (0 = none; needs construct_walks, one ant at a time)
     local_tau0: float
     max_steps: int
 
 
 class WalkBuffers(NamedTuple):
-    """Per-ant walk outputs, written by :func:`construct_walks`, and the taboo stamps."""
+    """Per-ant walk outputs, written by the walks, and the taboo stamps of each walker."""
 
     cells: np.ndarray  # (ants, max_steps + 1) int32
     moves: np.ndarray  # (ants, max_steps + 1) int8
@@ -144,41 +274,127 @@ class WalkBuffers(NamedTuple):
     n_diagonal: np.ndarray  # (ants,) int64
     status: np.ndarray  # (ants,) int8: ARRIVED, DEADLOCKED or TOO_LONG
     retreats: np.ndarray  # (ants,) int64: backtracking steps
-    visited: np.ndarray  # (cells,) int64: stamp of the last ant that entered the cell
+    visited: np.ndarray  # (walkers, cells) int32: stamp of the last ant of that walker that entered the cell
+    metric: np.ndarray  # (ants,) float64: metric length of the walk, inf where it did not arrive
+    arrived: np.ndarray  # (ants,) int64: the arrived ants, in ant order, first ``n_arrived``
 
 
-# construct_walks: the ants of one iteration, one walk_ant call each.
+# The walks: one walk_ant call per ant.
 #
 # Transition: with probability q0 the move of largest weight tau**alpha * eta**beta (ACS's
 # pseudo-random-proportional rule), else a move drawn with probability proportional to its
 # weight (formula 1). With local_xi > 0 each traversed edge gets ACS's local update
-# tau <- (1 - xi) tau + xi tau0 at once.
+# tau <- (1 - xi) tau + xi tau0 at once (so the next ant sees it: one ant at a time).
 #
 # A deadlocked ant (no unvisited free neighbour) stops, as the paper has it, unless backtrack:
 # then it steps back along its own walk, the dead cell staying taboo, and goes on from there
 # (out.retreats[k] counts those steps). Every cell is entered at most once either way, so a
 # walk ends within 2 x cells steps.
 #
-# out.visited holds, per cell, the stamp of the last ant that entered it, so it never needs
-# clearing. Ant k's walk is out.cells[k, :out.length[k]] (cells) and
+# visited holds, per cell, the stamp of the last ant (of this walker) that entered it, so it
+# never needs clearing. Ant k's walk is out.cells[k, :out.length[k]] (cells) and
 # out.moves[k, :out.length[k] - 1] (moves).
 @njit(cache=True)
-def construct_walks(walk_map, pheromone, rule, start, goal, n_ants, rng_state, out, stamp):
-    """Walk ``n_ants`` ants from ``start`` (the rules in the comment above); returns the next free stamp."""
-    weight = np.empty(8)  # once per call, reused by every step
+def construct_walks(walk_map, pheromone, rule, start, goal, n_ants, seed_word, iteration, out):
+    """Walk ``n_ants`` ants one after another (the rules above); returns :func:`summarise`'s counts.
+
+    The walks fill the heuristic and catch the pheromone up in place as they go.
+    """
+    scratch = np.empty((3, 8))  # once per call, reused by every step
+    rng_state = np.empty(1, dtype=np.uint64)
     for k in range(n_ants):
-        stamp += 1
-        walk_ant(k, stamp, walk_map, pheromone, rule, start, goal, rng_state, out, weight)
-    return stamp
+        rng_state[0] = ant_stream(seed_word, iteration, k)
+        walk_ant(k, ant_stamp(iteration, n_ants, k), rng_state, walk_map, pheromone, rule, start, goal, out,
+                 out.visited[0], scratch, True)
+    return summarise(out, n_ants)
+
+
+@njit(cache=True, parallel=True)
+def construct_walks_parallel(walk_map, pheromone, rule, start, goal, n_ants, seed_word, iteration, out):
+    """The same walks in ``out.visited.shape[0]`` chunks of ants on numba threads (no local update).
+
+    The walks only read what they share (pheromone, heuristic); a stale cell's values are
+    computed on the fly. First the cells of the previous iteration's walks, where this
+    iteration's ants will mostly walk, are made current (one pass, before the threads).
+    """
+    refresh(walk_map, pheromone, out, n_ants)
+    # a prange body takes arrays and numbers, not records: unpack them here, rebuild them there
+    moves, eta_beta, ready, heuristic = walk_map
+    width, target, beta, goal_distance, directional, deviation = heuristic
+    tau, epoch, settles, now = pheromone
+    alpha, q0, backtrack, local_xi, local_tau0, max_steps = rule
+    cells, taken, length, n_straight, n_diagonal, status, retreats, visited, metric, arrived = out
+    chunks = visited.shape[0]
+    for c in prange(chunks):
+        chunk_map = WalkMap(moves, eta_beta, ready, Heuristic(width, target, beta, goal_distance, directional, deviation))
+        chunk_tau = LazyTau(tau, epoch, settles, now)
+        chunk_rule = WalkRule(alpha, q0, backtrack, local_xi, local_tau0, max_steps)
+        chunk_out = WalkBuffers(cells, taken, length, n_straight, n_diagonal, status, retreats, visited, metric, arrived)
+        scratch = np.empty((3, 8))
+        rng_state = np.empty(1, dtype=np.uint64)
+        for k in range(c * n_ants // chunks, (c + 1) * n_ants // chunks):
+            rng_state[0] = ant_stream(seed_word, iteration, k)
+            walk_ant(k, ant_stamp(iteration, n_ants, k), rng_state, chunk_map, chunk_tau, chunk_rule, start, goal,
+                     chunk_out, visited[c], scratch, False)
+    return summarise(out, n_ants)
 
 
 @njit(cache=True)
-def walk_ant(k, stamp, walk_map, pheromone, rule, start, goal, rng_state, out, weight):
-    """Ant ``k``'s walk into row ``k`` of ``out``, avoiding the cells it stamped (its taboo list)."""
-    moves, eta_beta = walk_map
+def refresh(walk_map, pheromone, out, n_ants):
+    """Catch up and fill the heuristic of every cell the walks in ``out`` stood on."""
+    moves, eta_beta, ready, heuristic = walk_map
+    tau, epoch, settles, now = pheromone
+    for k in range(n_ants):
+        for s in range(out.length[k]):
+            cell = out.cells[k, s]
+            if epoch[cell] != now:
+                catch_up(tau, epoch, settles, now, cell)
+            if ready[cell] == 0:
+                fill_eta_row(heuristic, moves, cell, eta_beta[cell])
+                ready[cell] = 1
+
+
+@njit(cache=True)
+def summarise(out, n_ants):
+    """Metric lengths and the arrived ants in ant order; (arrived, deadlocked, cells, retreats, best ant).
+
+    cells is the total over the walks; the best ant is the first arrived one of least
+    length (-1 if none arrived).
+    """
+    n_arrived = 0
+    deadlocked = 0
+    cells = 0
+    retreats = 0
+    best = -1
+    for k in range(n_ants):
+        if out.status[k] == ARRIVED:
+            # the same sum as metrics.path_length, so reported lengths match the path bit for bit
+            out.metric[k] = out.n_straight[k] + out.n_diagonal[k] * SQRT2
+            out.arrived[n_arrived] = k
+            n_arrived += 1
+            if best < 0 or out.metric[k] < out.metric[best]:
+                best = k
+        else:
+            out.metric[k] = math.inf
+            if out.status[k] == DEADLOCKED:
+                deadlocked += 1
+        cells += out.length[k]
+        retreats += out.retreats[k]
+    return n_arrived, deadlocked, cells, retreats, best
+
+
+@njit(cache=True)
+def walk_ant(k, stamp, rng_state, walk_map, pheromone, rule, start, goal, out, visited, scratch, exclusive):
+    """Ant ``k``'s walk into row ``k`` of ``out``, avoiding the cells it stamped (its taboo list).
+
+    ``exclusive``: no other walk runs meanwhile, so stale pheromone and missing heuristic
+    rows are written in place; else they are computed into ``scratch`` (same values).
+    """
+    moves, eta_beta, ready, heuristic = walk_map
     tau, epoch, settles, now = pheromone
     alpha, q0, backtrack, local_xi, local_tau0, max_steps = rule
-    path_cells, path_moves, visited = out.cells, out.moves, out.visited
+    path_cells, path_moves = out.cells, out.moves
+    weight, tau_row, eta_row = scratch[0], scratch[1], scratch[2]
     cell = start
     visited[cell] = stamp
     path_cells[k, 0] = cell
@@ -192,8 +408,7 @@ def walk_ant(k, stamp, walk_map, pheromone, rule, start, goal, rng_state, out, w
         if length > max_steps:
             state = TOO_LONG
             break
-        if epoch[cell] != now:
-            catch_up(tau, epoch, settles, now, cell)
+        tau_current, eta_ready = prepare_cell(walk_map, pheromone, cell, exclusive, tau_row, eta_row)
         total = 0.0
         n_allowed = 0
         best_w = -1.0
@@ -201,10 +416,12 @@ def walk_ant(k, stamp, walk_map, pheromone, rule, start, goal, rng_state, out, w
         for d in range(8):
             j = moves[cell, d]
             if j >= 0 and visited[j] != stamp:
+                t = tau[cell, d] if tau_current else tau_row[d]
+                e = eta_beta[cell, d] if eta_ready else eta_row[d]
                 if alpha == 1.0:
-                    w = tau[cell, d] * eta_beta[cell, d]
+                    w = t * e
                 else:
-                    w = tau[cell, d] ** alpha * eta_beta[cell, d]
+                    w = t**alpha * e
                 weight[d] = w
                 total += w
                 n_allowed += 1
@@ -220,28 +437,8 @@ def walk_ant(k, stamp, walk_map, pheromone, rule, start, goal, rng_state, out, w
                 back += 1
                 continue
             break  # deadlocked: no unvisited free neighbour
-        chosen = -1
-        if q0 > 0.0 and next_uniform(rng_state) < q0:
-            chosen = best_d
-        elif total > 0.0:
-            r = next_uniform(rng_state) * total
-            acc = 0.0
-            for d in range(8):
-                if weight[d] >= 0.0:
-                    acc += weight[d]
-                    chosen = d
-                    if r < acc:
-                        break
-        else:
-            # every weight underflowed to 0: choose uniformly among the allowed moves
-            pick = int(next_uniform(rng_state) * n_allowed)
-            for d in range(8):
-                if weight[d] >= 0.0:
-                    chosen = d
-                    if pick == 0:
-                        break
-                    pick -= 1
-        if local_xi > 0.0:
+        chosen = choose_move(weight, total, n_allowed, best_d, q0, rng_state)
+        if local_xi > 0.0:  # exclusive walks only: the row is current
             tau[cell, chosen] = (1.0 - local_xi) * tau[cell, chosen] + local_xi * local_tau0
         path_moves[k, length - 1] = chosen
         cell = moves[cell, chosen]
@@ -255,6 +452,61 @@ def walk_ant(k, stamp, walk_map, pheromone, rule, start, goal, rng_state, out, w
     out.status[k], out.retreats[k] = state, back
 
 
+@njit(cache=True, inline="always")
+def prepare_cell(walk_map, pheromone, cell, exclusive, tau_row, eta_row):
+    """Make ``cell``'s pheromone and heuristic readable; (tau in place?, eta in place?).
+
+    In place when ``exclusive`` (caught up, filled) or already so; else their values go
+    to ``tau_row`` and ``eta_row``, nothing shared written.
+    """
+    moves, eta_beta, ready, heuristic = walk_map
+    tau, epoch, settles, now = pheromone
+    tau_current = epoch[cell] == now
+    if not tau_current:
+        if exclusive:
+            catch_up(tau, epoch, settles, now, cell)
+            tau_current = True
+        else:
+            current_row(tau, epoch, settles, now, cell, tau_row)
+    eta_ready = ready[cell] != 0
+    if not eta_ready:
+        if exclusive:
+            fill_eta_row(heuristic, moves, cell, eta_beta[cell])
+            ready[cell] = 1
+            eta_ready = True
+        else:
+            fill_eta_row(heuristic, moves, cell, eta_row)
+    return tau_current, eta_ready
+
+
+@njit(cache=True, inline="always")
+def choose_move(weight, total, n_allowed, best_d, q0, rng_state):
+    """The move taken among the allowed ones (``weight >= 0``), drawing as the reference does."""
+    if q0 > 0.0 and next_uniform(rng_state) < q0:
+        return best_d
+    chosen = -1
+    if total > 0.0:
+        r = next_uniform(rng_state) * total
+        acc = 0.0
+        for d in range(8):
+            if weight[d] >= 0.0:
+                acc += weight[d]
+                chosen = d
+                if r < acc:
+                    break
+    else:
+        # every weight underflowed to 0: choose uniformly among the allowed moves
+        pick = int(next_uniform(rng_state) * n_allowed)
+        for d in range(8):
+            if weight[d] >= 0.0:
+                chosen = d
+                if pick == 0:
+                    break
+                pick -= 1
+    return chosen
+
+
+# -- pheromone updates (after the walks, in ant order) ----------------------------------
 @njit(cache=True)
 def deposit(tau, epoch, settles, now, path_cells, path_moves, path_len, ants, amounts):
     """Add ``amounts[m]`` on every edge of ant ``ants[m]``'s walk."""
@@ -280,55 +532,3 @@ def update_walk(tau, epoch, settles, now, cells, moves, n, keep, amount):
         if epoch[cell] != now:
             catch_up(tau, epoch, settles, now, cell)
         tau[cell, moves[s]] = keep * tau[cell, moves[s]] + amount
-
-
-@njit(cache=True)
-def fill_eta_beta(moves, width, goal, beta, goal_distance, directional, deviation, out):
-    """eta**beta on every directed edge, the compiled twin of ``heuristic.edge_heuristic``.
-
-    Same formulas and constants (``heuristic`` module): d is the Euclidean distance from
-    the candidate j to the goal (``goal_distance``) or the step length; with
-    ``directional``, eta = 1 / (d + phi) with phi = 360 / theta (formulas 4-5), else
-    eta = 1 / max(d, GOAL_DISTANCE_FLOOR). 0 where there is no move.
-    """
-    gr = goal // width
-    gc = goal % width
-    # Table 1's beta = 7 is whole: repeated multiplication is several times cheaper than pow
-    whole = beta == np.floor(beta) and 0.0 <= beta <= 64.0
-    power = int(beta) if whole else 0
-    for i in range(moves.shape[0]):
-        r = i // width
-        c = i % width
-        for d in range(8):
-            j = moves[i, d]
-            if j < 0:
-                out[i, d] = 0.0
-                continue
-            jr = j // width
-            jc = j % width
-            if goal_distance:
-                dist = math.hypot(jr - gr, jc - gc)
-            else:
-                dist = SQRT2 if d & 1 else 1.0
-            if directional:
-                if j == goal:
-                    phi = PHI_AT_GOAL
-                else:
-                    back_r, back_c = r - jr, c - jc
-                    ahead_r, ahead_c = gr - jr, gc - jc
-                    cross = back_r * ahead_c - back_c * ahead_r
-                    dot = back_r * ahead_r + back_c * ahead_c
-                    theta = math.degrees(math.atan2(abs(cross), dot))
-                    if deviation:
-                        theta = 180.0 - theta
-                    phi = 360.0 / max(theta, THETA_FLOOR_DEG)
-                eta = 1.0 / (dist + phi)
-            else:
-                eta = 1.0 / max(dist, GOAL_DISTANCE_FLOOR)
-            if whole:
-                value = 1.0
-                for _ in range(power):
-                    value *= eta
-                out[i, d] = value
-            else:
-                out[i, d] = eta**beta

@@ -19,6 +19,8 @@ import math
 from collections.abc import Sequence
 
 MASK64 = (1 << 64) - 1
+#: splitmix64's increment (the golden ratio in 64 bits)
+GOLDEN = 0x9E3779B97F4A7C15
 
 
 class XorShift64Star:
@@ -34,6 +36,19 @@ class XorShift64Star:
         x ^= x >> 27
         self.state = x
         return (((x * 0x2545F4914F6CDD1D) & MASK64) >> 11) / 9007199254740992.0
+
+
+def ant_stream(seed_word: int, iteration: int, ant: int) -> XorShift64Star:
+    """The generator ant ``ant`` (0-based) of iteration ``iteration`` (1-based) walks with.
+
+    Every ant has its own stream, a splitmix64 hash of the run's seed word, the iteration
+    and the ant, so its walk does not depend on the ants walked before it (or beside it).
+    """
+    z = (seed_word + ((iteration << 32) | ant) * GOLDEN) & MASK64
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK64
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK64
+    z ^= z >> 31
+    return XorShift64Star(z or GOLDEN)  # never xorshift's fixed point 0
 
 
 def transition_probabilities(weights: dict[int, float], q0: float = 0.0) -> dict[int, float]:

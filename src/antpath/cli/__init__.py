@@ -151,6 +151,11 @@ def add_plan_parser(subparsers: Any) -> None:
         help="seed of the colony planners' random generator (default: a fresh one, "
         "printed so the run can be repeated); exact planners ignore it",
     )
+    p.add_argument(
+        "--threads", type=int, default=1, metavar="N",
+        help="colonies: walk each iteration's ants on N threads (default 1; 0 = every core); "
+        "the result is the same for any N, faster on big maps with long walks",
+    )
     radius = p.add_mutually_exclusive_group()
     radius.add_argument(
         "--robot-radius", type=float, metavar="CELLS",
@@ -273,7 +278,7 @@ def _plan_all(args: argparse.Namespace, grid: GridMap, start: Cell, goal: Cell, 
     colony_names = set(colony_presets())
     colony_params = dict(colony_parameters(args))
     common = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting,
-                  robot_radius=args.robot_radius, robot_radius_m=args.robot_radius_m)
+                  robot_radius=args.robot_radius, robot_radius_m=args.robot_radius_m, threads=args.threads)
     if args.seed is not None and args.algorithm in EXACT_PLANNERS:
         warnings.warn(f"--seed has no effect: {args.algorithm} is exact and draws nothing at random",
                       AntpathWarning, stacklevel=2)

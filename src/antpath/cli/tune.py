@@ -40,7 +40,10 @@ and random-64-64-10, den312d and warehouse-10-20-10-2-1 (MovingAI ones when
 Writes into --out: study.journal (the optuna study; --resume continues it),
 trials.csv (every run of every trial), tuned.toml (read it with antpath plan
 --algorithm PRESET --config tuned.toml), evaluation.csv and tune.md (the report).
-A tuned configuration never becomes a default."""
+A tuned configuration never becomes a default.
+
+optuna is not installed with antpath: pip install 'antpath[tune]' (without it the
+command stops with one line naming that extra)."""
 
 EPILOG = """\
 examples:

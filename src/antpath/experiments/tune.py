@@ -45,7 +45,7 @@ from typing import Any
 import numpy as np
 
 from ..aco.presets import PRESETS
-from ..errors import CampaignError, InvalidParameter, OutputExists
+from ..errors import CampaignError, InvalidParameter, MissingExtra, OutputExists
 from ..grid import Cell, GridMap
 from ..io.bundled import shared_benchmarks
 from .campaign import (
@@ -428,6 +428,27 @@ class _TrialProgress(Progress):
         return super().line().replace(" runs,", " trials,")
 
 
+def import_optuna() -> Any:
+    """The optuna module, imported only here (it is the ``tune`` extra, not a dependency).
+
+    Examples
+    --------
+    >>> import_optuna().__name__
+    'optuna'
+
+    Raises
+    ------
+    MissingExtra
+        When optuna is not installed; the message names ``pip install 'antpath[tune]'``.
+    """
+    try:
+        import optuna
+    except ImportError:  # not installed, or blocked (sys.modules["optuna"] = None)
+        raise MissingExtra("antpath tune needs optuna, which is not installed; install the tune extra: "
+                           "pip install 'antpath[tune]'") from None
+    return optuna
+
+
 def open_study(path: Path, seed: int, resume: bool) -> Any:
     """The optuna study in the journal file ``path`` (TPE, seeded); resumed when asked.
 
@@ -442,8 +463,10 @@ def open_study(path: Path, seed: int, resume: bool) -> Any:
     ------
     optuna.exceptions.DuplicatedStudyError
         When the file holds a study and ``resume`` is False.
+    MissingExtra
+        When optuna is not installed.
     """
-    import optuna
+    optuna = import_optuna()
     from optuna.storages import JournalStorage
     from optuna.storages.journal import JournalFileBackend
 
@@ -473,8 +496,7 @@ def completed(study: Any) -> list[Any]:
     AttributeError
         When ``study`` is not an optuna study.
     """
-    import optuna
-
+    optuna = import_optuna()
     return [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
 
 
@@ -867,6 +889,8 @@ def _best(study: Any, files: Mapping[str, Path], out: Path, preset: str, budget:
 
 
 def _check(preset: str, **counts: int) -> None:
+    """Everything tune() can refuse before it writes anything: the tune extra, the preset, the counts."""
+    import_optuna()
     if preset not in PRESETS:
         raise InvalidParameter(f"--preset: {preset} is not a colony preset; choose from {', '.join(PRESETS)}")
     for name, value in counts.items():
@@ -935,8 +959,8 @@ def tune(
 
     Raises
     ------
-    InvalidParameter
-        Bad problems, preset, counts or budget; a problem in both sets.
+    InvalidParameter, MissingExtra
+        Bad problems, preset, counts or budget; a problem in both sets. optuna not installed (the ``tune`` extra).
     CampaignError
         ``out`` holds a study and neither ``resume`` nor ``overwrite`` is given.
     OutputExists
