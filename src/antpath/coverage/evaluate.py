@@ -90,6 +90,45 @@ def _passes_kernel(points, h, w, radius, out):  # pragma: no cover - compiled
                     last_end[r, c] = s1
 
 
+@njit(cache=True)
+def _swept_kernel(points, radius, out):  # pragma: no cover - compiled
+    h, w = out.shape
+    r2 = radius * radius + EPS
+    reach = int(math.floor(radius)) + 1
+    n = points.shape[0]
+    for k in range(max(1, n - 1)):
+        ar, ac = points[k, 0], points[k, 1]
+        br, bc = (points[k + 1, 0], points[k + 1, 1]) if n > 1 else (ar, ac)
+        dr, dc = br - ar, bc - ac
+        seg2 = dr * dr + dc * dc
+        for r in range(max(0, min(ar, br) - reach), min(h, max(ar, br) + reach + 1)):
+            for c in range(max(0, min(ac, bc) - reach), min(w, max(ac, bc) + reach + 1)):
+                if out[r, c]:
+                    continue
+                t = 0.0 if seg2 == 0 else min(1.0, max(0.0, ((r - ar) * dr + (c - ac) * dc) / seg2))
+                if (ar + t * dr - r) ** 2 + (ac + t * dc - c) ** 2 <= r2:
+                    out[r, c] = True
+
+
+def swept(path: np.ndarray, shape: tuple[int, int], radius: float, out: np.ndarray | None = None) -> np.ndarray:
+    """Cells within ``radius`` of the path polyline (the same test as :func:`footprint_passes` > 0), OR-ed into ``out``.
+
+    Cheaper than counting passes: no per-cell entry bookkeeping, nothing allocated but ``out``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> int(swept(np.array([[1, 0], [1, 4]]), (3, 5), 0.5).sum())
+    5
+    """
+    if out is None:
+        out = np.zeros(shape, np.bool_)
+    points = np.ascontiguousarray(np.asarray(path, np.int64).reshape(-1, 2))
+    if len(points):
+        _swept_kernel(points, float(radius), out)
+    return out
+
+
 def footprint_passes(path: np.ndarray, shape: tuple[int, int], radius: float) -> np.ndarray:
     """Passes per cell of the disk footprint along the path (0 = never covered).
 

@@ -39,7 +39,7 @@ import time
 import numpy as np
 
 from .assemble import PathBuilder
-from .evaluate import footprint_passes
+from .evaluate import swept
 from .mopup import spots
 from .order.instance import GTSPInstance, OrderResult
 from .order.solve import solve_order
@@ -256,10 +256,9 @@ class Chain:
     def _mop_up(self, room: RoomTasks, start: int) -> None:
         """Visit spots for whatever the room's tour still left unswept (see :mod:`.mopup`)."""
         off = np.array(room.offset)
-        swept = footprint_passes(self.builder.tail(self.builder.n_points - start) - off, room.mask.shape,
-                                 self.space.radius) > 0
+        done = swept(self.builder.tail(self.builder.n_points - start) - off, room.mask.shape, self.space.radius)
         reach = self.space.reachable[off[0]:off[0] + room.mask.shape[0], off[1]:off[1] + room.mask.shape[1]]
-        found = [np.array(s) + off for s, _ in spots(room.owned & ~swept, reach, self.space.radius)]
+        found = [np.array(s) + off for s, _ in spots(room.owned & ~done, reach, self.space.radius)]
         self.mopup_spots += len(found)
         with self.clock("assembly"):
             here = np.array(self.builder.last)

@@ -30,7 +30,7 @@ import numpy as np
 from scipy import ndimage
 
 from .decomposition import boustrophedon
-from .evaluate import footprint_passes, path_length_cells, rotations
+from .evaluate import path_length_cells, rotations, swept
 from .lanes import VARIANTS, Connector, place_lanes, sweep_path
 from .mopup import spots
 from .walls import wall_passes
@@ -148,12 +148,13 @@ def room_tasks(space, labels: np.ndarray, angles, spacing: int, *, edges: bool =
         offset = (box[0].start, box[1].start)
         with clock("walls"):
             walls = wall_passes(mask, reach, owned & ~reach, space.radius) if edges else []
-            unswept = owned.copy()
+            done = np.zeros(mask.shape, bool)
             tasks = []
             for wall in walls:
                 drives = [_drive("edge", pts, offset, timer) for pts in wall.variants()]
                 tasks.append(Task("edge", drives))
-                unswept &= footprint_passes(wall.points, mask.shape, space.radius) == 0
+                swept(wall.points, mask.shape, space.radius, done)
+            unswept = owned & ~done
         best = None
         for angle in angles:
             cells, labels_crop = _cell_tasks(mask, unswept, angle, space.radius, spacing, offset, timer, clock)
@@ -176,7 +177,8 @@ def _cell_tasks(mask, unswept, angle, radius, spacing, offset, timer, clock):
         near = ndimage.distance_transform_edt(~unswept) <= radius + 1e-9
         # close the notches a jagged unswept edge leaves: each would open a cell of its own
         size = 2 * math.floor(radius + 1e-9) + 1
-        near = ndimage.binary_closing(near, np.ones((size, size), bool), border_value=1)
+        near = ndimage.minimum_filter(ndimage.maximum_filter(near, size, mode="constant", cval=1), size,
+                                      mode="constant", cval=1)
         dec = boustrophedon(mask & near, transposed)
         # every unswept cell goes to the cell of its nearest decomposed cell
         _, (ir, ic) = ndimage.distance_transform_edt(dec.labels == 0, return_indices=True)
@@ -201,10 +203,11 @@ def _cell_tasks(mask, unswept, angle, radius, spacing, offset, timer, clock):
 
 def _spot_tasks(unswept, cells, reach, radius, offset) -> list[Task]:
     """Spots for what the lanes (each cell's first drive) leave unswept, as tasks of one drive."""
-    left = unswept.copy()
     off = np.array(offset)
+    done = np.zeros(unswept.shape, bool)
     for task in cells:
-        left &= footprint_passes(task.drives[0].points - off, left.shape, radius) == 0
+        swept(task.drives[0].points - off, unswept.shape, radius, done)
+    left = unswept & ~done
     out = []
     for spot, _ in spots(left, reach, radius):
         point = np.array([spot], np.int64) + off
