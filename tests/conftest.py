@@ -82,7 +82,9 @@ def check_cover():
     from antpath.coverage.validate import validate_cover_path
 
     def check(result):
-        problems = validate_cover_path(result.path, result.reachable, result.start, forbidden=result.forbidden)
+        blocked = None if result.free is None else ~result.free
+        problems = validate_cover_path(result.path, result.reachable, result.start, forbidden=result.forbidden,
+                                       blocked=blocked, radius=result.parameters.get("robot_radius_cells"))
         assert problems == [], problems[:5]
         return result
 

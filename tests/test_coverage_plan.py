@@ -198,7 +198,7 @@ def test_random_maps_give_valid_paths(seed, radius, edges):
         r = cover(GridMap(blocked), robot_radius=radius, order="nn2opt", edges=edges, yardstick=False)
     except NothingAdmissible:
         return
-    assert validate_cover_path(r.path, r.reachable, r.start) == []
+    assert validate_cover_path(r.path, r.reachable, r.start, blocked=~r.free, radius=radius) == []
     # random noise is the hardest case: every few cells a spot too small for the mop-up's detour
     # (fewer than antpath.coverage.mopup.MIN_CELLS cells); real plans stay above 99 %
     # (benchmarks/coverage.py). What is missed is only ever such a spot:

@@ -16,6 +16,7 @@ from antpath.coverage.planner import cover
 from antpath.coverage.rooms import segment_rooms
 from antpath.coverage.space import configuration_space
 from antpath.coverage.sweeps import room_tasks
+from antpath.coverage.validate import validate_cover_path
 from antpath.coverage.walls import LOSS_PER_RAD, pull_straight, wall_passes
 from antpath.grid import GridMap
 
@@ -134,15 +135,44 @@ def test_walls_first_leaves_less_to_the_lanes_than_lanes_alone():
     assert lanes(walls) <= lanes(alone)
 
 
-def test_the_objective_is_the_driven_time(check_cover):
-    r = check_cover(cover(office(), (5, 5), robot_radius_m=0.15, order="aco", seed=2))
+@pytest.mark.parametrize("smooth", [False, True])
+def test_the_objective_is_the_driven_time(smooth, check_cover):
+    r = check_cover(cover(office(), (5, 5), robot_radius_m=0.15, order="aco", seed=2, smooth=smooth))
     assert r.order_cost == pytest.approx(r.execution_s)
     assert r.yardstick_cost is not None and r.order_gap == pytest.approx(r.order_cost / r.yardstick_cost - 1)
     # the model (the instance's tour cost, the same seed's tour) prices every drive, transit and
-    # junction turn but not the transits' own turns: a little below what is driven, never above
+    # junction turn of the 8-connected path but not the transits' own turns: a little below what
+    # that path drives; the smoothed path drives less than either
     (inst,) = r.instances
     model = solve(inst, "aco", seed=r.seed).cost
-    assert 0.9 * r.execution_s <= model <= r.execution_s + 1e-6
+    if smooth:
+        assert r.execution_s < model
+    else:
+        assert 0.9 * r.execution_s <= model <= r.execution_s + 1e-6
+
+
+def test_smoothing_keeps_every_covered_cell_and_the_robot_in_free_space(check_cover):
+    grid = office()
+    steps = check_cover(cover(grid, (5, 5), robot_radius_m=0.15, order="nn2opt", yardstick=False, smooth=False))
+    lines = check_cover(cover(grid, (5, 5), robot_radius_m=0.15, order="nn2opt", yardstick=False))
+    assert not (steps.covered & steps.sweepable & ~lines.covered).any()  # no covered cell lost
+    assert lines.rotations_30 < steps.rotations_30 and lines.execution_s < steps.execution_s
+    assert len(lines.path) < len(steps.path)
+    jumps = np.abs(np.diff(lines.path, axis=0)).max(1) > 1
+    assert jumps.any()  # any-angle segments, each checked against the obstacles by check_cover
+    assert [s.kind for s in lines.segments] == [s.kind for s in steps.segments]
+
+
+def test_the_validator_refuses_a_segment_through_an_obstacle():
+    blocked = np.zeros((10, 10), bool)
+    blocked[4:6, 4:6] = True
+    reach = np.ones((10, 10), bool)
+    path = np.array([[1, 1], [8, 8], [1, 1]])
+    assert validate_cover_path(path, reach, (1, 1), blocked=blocked, radius=0.5)
+    around = np.array([[1, 1], [1, 8], [8, 8], [1, 1]])
+    problems = validate_cover_path(around, reach, (1, 1), blocked=blocked, radius=0.5)
+    assert len(problems) == 1 and "(8, 8) -> (1, 1)" in problems[0]
+    assert validate_cover_path(np.array([[1, 1], [1, 8], [1, 1]]), reach, (1, 1), blocked=blocked, radius=0.5) == []
 
 
 def test_stage_seconds_name_the_new_stages():

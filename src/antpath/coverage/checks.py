@@ -75,6 +75,7 @@ RULES: dict[str, Rule] = {
     "edges": Rule("bool"),
     "hooks": Rule("bool"),
     "mopup": Rule("bool"),
+    "smooth": Rule("bool"),
 }
 
 
@@ -148,17 +149,17 @@ def check_cover_options(options: dict[str, Any], *, flags: bool = False) -> dict
     return {name: check_option(name, value, flags=flags) for name, value in options.items() if name in RULES}
 
 
-#: peak bytes per map cell of one cover() (all stages, the yardstick included), measured by
-#: ``python benchmarks/cover_memory.py`` on generated plans of 1000 x 1000 and 2000 x 2000
-#: cells (docs/coverage.md, "Memory"), with a margin of about 25 %
-BYTES_PER_CELL = 300
+#: peak bytes per map cell of one cover() (every stage, the yardstick included): 377 on a
+#: generated plan of 1000 x 1000 cells, 314 on 2000 x 2000 (``python benchmarks/cover_memory.py``,
+#: docs/coverage.md "Memory"), and a margin of about 25 % over the larger
+BYTES_PER_CELL = 480
 
 
 def cover_memory(n_cells: int) -> float:
     """Bytes a plan of a map of ``n_cells`` cells may need (:data:`BYTES_PER_CELL` each).
 
     >>> cover_memory(1000)
-    300000
+    480000
     """
     return n_cells * BYTES_PER_CELL
 

@@ -37,14 +37,15 @@ from .order.nn2opt import nearest_neighbour
 from .order.yardstick import BUDGET_S as YARDSTICK_BUDGET_S
 from .pipeline import Chain, RoomProblem, anchor, room_tour, solve, tour_distances
 from .public import public_edge
-from .result import CoverResult
+from .result import CoverResult, Segment
 from .rooms import MAX_ROOM_M2, segment_rooms
+from .smooth import pull_path
 from .space import configuration_space
 from .sweeps import Timer, room_tasks
 from .transit import MaskGraph
 
 STAGES = ("space", "rooms", "walls", "decomposition", "lanes", "cost_matrix", "ordering", "assembly", "mopup",
-          "evaluation")
+          "smoothing", "evaluation")
 ORDERS = ("aco", "nn2opt", "yardstick", "best", "greedy")
 
 
@@ -70,7 +71,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
           order: str = "aco", seed: int | None = None, lane_overlap_m: float = 0.0, speed_mps: float = 0.3,
           turn_speed_radps: float = 0.52, yardstick: bool = True, max_room_m2: float | None = MAX_ROOM_M2,
           mopup: bool = True, yardstick_budget_s: float | None = YARDSTICK_BUDGET_S, progress=None,
-          **order_parameters) -> CoverResult:
+          smooth: bool = True, **order_parameters) -> CoverResult:
     """Plan a cleaning path over every reachable cell of ``grid``, from the dock and back.
 
     Parameters
@@ -102,6 +103,9 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
         Rooms above this area are cleaned zone by zone (default 60 m^2; None: never).
     mopup : bool
         Visit what the wall passes and lanes left unswept (default).
+    smooth : bool
+        Pull the assembled path straight by line of sight (default; :mod:`.smooth`): an
+        any-angle polyline whose vertices are cell centres; False keeps 8-connected moves.
     yardstick : bool
         Solve every instance with the yardstick too (``yardstick_cost``; its time is
         ``stage_seconds["yardstick"]``, outside ``seconds``).
@@ -140,10 +144,10 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     spacing = lane_spacing(space.tool_width, overlap_cells)
     timer = Timer(grid.resolution, speed_mps, turn_speed_radps)
     tasks = room_tasks(space, labels, angles, spacing, edges=edges, timer=timer, clock=clock)
-    plan = _Plan(space, tasks, timer, order, seed, yardstick, mopup, order_parameters, clock)
+    plan = _Plan(space, tasks, timer, order, seed, yardstick, mopup, order_parameters, clock, smooth)
     plan.run()
     with clock("evaluation"):
-        path = plan.chain.builder.path()
+        path = plan.path
         m = evaluate(path, radius=space.radius, sweepable=space.sweepable, free=space.free,
                      resolution=grid.resolution, speed_mps=speed_mps, turn_speed_radps=turn_speed_radps)
     total = time.perf_counter() - t_start - plan.yardstick_seconds - plan.compile_seconds
@@ -151,7 +155,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
     options = dict(lane_spacing_cells=spacing, lane_spacing_m=spacing * grid.resolution, lane_overlap_m=lane_overlap_m,
                    rooms=rooms if isinstance(rooms, str) else "labels", sweep_angle=sweep_angle, edges=edges,
                    order=order, speed_mps=speed_mps, turn_speed_radps=turn_speed_radps, keepout=keepout is not None,
-                   yardstick=yardstick, max_room_m2=max_room_m2, mopup=mopup, **order_parameters)
+                   yardstick=yardstick, max_room_m2=max_room_m2, mopup=mopup, smooth=smooth, **order_parameters)
     return _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clock, seed)
 
 
@@ -175,7 +179,7 @@ def _cell_labels(space, tasks) -> np.ndarray:
 
 def _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clock, seed) -> CoverResult:
     """The CoverResult of a finished plan (every figure, count, parameter and mask)."""
-    path, segments, rooms = plan.chain.builder.path(), plan.chain.builder.segments, plan.rooms
+    path, segments, rooms = plan.path, plan.segments, plan.rooms
     transit = sum(path_length_cells(path[s.start:s.end + 1]) for s in segments if s.kind == "transit")
     stage = dict(clock.seconds, yardstick=plan.yardstick_seconds)
     counts = dict(m.counts, reachable=int(space.reachable.sum()), rooms=len(rooms),
@@ -245,7 +249,8 @@ def _check(order, sweep_angle, speed, turn_speed) -> tuple[int, ...]:
 class _Plan:
     """The chosen method's chain of rooms, and the yardstick's chain beside it (timed apart)."""
 
-    def __init__(self, space, rooms, timer, order, seed, yardstick, mopup, params, clock) -> None:
+    def __init__(self, space, rooms, timer, order, seed, yardstick, mopup, params, clock, smooth: bool = True) -> None:
+        self.smooth = smooth
         self.space, self.rooms, self.timer = space, rooms, timer
         self.order, self.seed, self.use_yardstick, self.mopup = order, seed, yardstick, mopup
         self.params, self.clock = params, clock
@@ -269,13 +274,25 @@ class _Plan:
         self.chain.run(self._order)
         self.nodes = sum(i.n_nodes for i in self.chain.instances)
         self.instances = self.chain.instances
-        self.order_cost = self.timer(self.chain.builder.path())
+        with self.clock("smoothing"):
+            self.path, self.segments = self._smoothed(self.chain.builder)
+        self.order_cost = self.timer(self.path)
         if self.use_yardstick:
             t0 = time.perf_counter()
             other = Chain(self.space, problems, visit, anchors, self.full, self.timer, self.clock, self.mopup)
             other.run(self._yardstick)
-            self.yardstick_cost = self.timer(other.builder.path())
+            self.yardstick_cost = self.timer(self._smoothed(other.builder)[0])
             self.yardstick_seconds += time.perf_counter() - t0
+
+    def _smoothed(self, builder):
+        """The assembled path and segments, pulled straight by line of sight when ``smooth``."""
+        path, segments = builder.path(), builder.segments
+        if not self.smooth or len(path) < 3:
+            return path, segments
+        keep = pull_path(path, [(s.start, s.end) for s in segments], ~self.space.free, self.space.sweepable,
+                         self.space.radius, self.space.reachable)
+        index = np.cumsum(keep) - 1
+        return path[keep], [Segment(s.kind, int(index[s.start]), int(index[s.end])) for s in segments]
 
     def _order(self, instance) -> OrderResult:
         methods = ("aco", "nn2opt", "yardstick") if self.order == "best" else (self.order,)

@@ -1,4 +1,4 @@
-"""Checks every coverage path must pass: moves, corners, reachable cells, dock to dock.
+"""Checks every coverage path must pass: moves (or clear straight segments), corners, reachable cells, dock to dock.
 
 Examples
 --------
@@ -16,18 +16,23 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InvalidCoverPath
+from .smooth import _segment_clear
 
 __all__ = ["InvalidCoverPath", "validate_cover_path"]
 
 
 def validate_cover_path(path, reachable: np.ndarray, dock=None, *, forbidden: np.ndarray | None = None,
-                        limit: int = 20, raise_: bool = False) -> list[str]:
+                        limit: int = 20, raise_: bool = False, blocked: np.ndarray | None = None,
+                        radius: float | None = None) -> list[str]:
     """Problems of a coverage path (empty when it is valid).
 
     Checks: every step goes to one of the 8 neighbours (no jump, no repeated point); a
     diagonal step has both orthogonal cells reachable (no corner cutting); every point is
     reachable (so never blocked, forbidden or non-admissible) and not forbidden; the path
-    starts and ends at the dock.
+    starts and ends at the dock. With ``blocked`` (blocked and forbidden cells) and
+    ``radius`` (cells), a longer straight step (an any-angle path, :mod:`.smooth`) is valid
+    when every point of it is farther than ``radius`` from every blocked cell centre and
+    from the map's outside, the exact test the robot's disk needs.
 
     Parameters
     ----------
@@ -70,7 +75,7 @@ def validate_cover_path(path, reachable: np.ndarray, dock=None, *, forbidden: np
         for i in np.flatnonzero(inside & (~ok | bad_forbidden))[:limit]:
             what = "forbidden (keepout)" if bad_forbidden[i] else "not reachable (blocked or too close to an obstacle)"
             problems.append(f"point {i}: {tuple(pts[i].tolist())} is {what}")
-        problems += _steps(pts, reachable, inside, limit)
+        problems += _steps(pts, reachable, inside, limit, blocked, radius)
         if dock is not None:
             dock = (int(dock[0]), int(dock[1]))
             for where, p in (("starts", pts[0]), ("ends", pts[-1])):
@@ -83,15 +88,24 @@ def validate_cover_path(path, reachable: np.ndarray, dock=None, *, forbidden: np
     return problems
 
 
-def _steps(pts: np.ndarray, reachable: np.ndarray, inside: np.ndarray, limit: int) -> list[str]:
+def _steps(pts: np.ndarray, reachable: np.ndarray, inside: np.ndarray, limit: int,
+           blocked: np.ndarray | None = None, radius: float | None = None) -> list[str]:
     out: list[str] = []
     if len(pts) < 2:
         return out
     step = np.diff(pts, axis=0)
     big = np.abs(step).max(1)
-    for i in np.flatnonzero(big != 1)[:limit]:
-        what = "repeats the point" if big[i] == 0 else "is not a move to an 8-neighbour"
-        out.append(f"step {i}: {tuple(pts[i].tolist())} -> {tuple(pts[i + 1].tolist())} {what}")
+    segments = blocked is not None and radius is not None
+    for i in np.flatnonzero(big != 1):
+        a, b = tuple(pts[i].tolist()), tuple(pts[i + 1].tolist())
+        if big[i] == 0:
+            out.append(f"step {i}: {a} -> {b} repeats the point")
+        elif not segments:
+            out.append(f"step {i}: {a} -> {b} is not a move to an 8-neighbour")
+        elif not _segment_clear(np.ascontiguousarray(blocked, np.bool_), a[0], a[1], b[0], b[1], float(radius) ** 2):
+            out.append(f"step {i}: the segment {a} -> {b} passes within the robot's radius of an obstacle")
+        if len(out) >= limit:
+            break
     diag = np.flatnonzero((np.abs(step) == 1).all(1) & inside[:-1] & inside[1:])
     a, b = pts[diag], pts[diag + 1]
     corner1 = reachable[a[:, 0], b[:, 1]]
