@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from antpath.coverage import walls
 from antpath.coverage.assemble import bad_steps
 from antpath.coverage.evaluate import footprint_passes, rotations
 from antpath.coverage.lanes import lane_spacing
@@ -17,7 +18,7 @@ from antpath.coverage.rooms import segment_rooms
 from antpath.coverage.space import configuration_space
 from antpath.coverage.sweeps import room_tasks
 from antpath.coverage.validate import validate_cover_path
-from antpath.coverage.walls import LOSS_PER_RAD, pull_straight, wall_passes
+from antpath.coverage.walls import pull_straight, wall_passes
 from antpath.grid import GridMap
 
 
@@ -71,7 +72,9 @@ def test_a_wall_beside_another_room_is_no_wall():
     assert len(run.variants()) == 2 and (run.variants()[1] == run.points[::-1]).all()
 
 
-def test_pulling_a_staircase_straight_turns_less_stays_legal_and_loses_little():
+@pytest.mark.parametrize("loss", [0.0, 2.0])
+def test_pulling_a_staircase_straight_turns_less_stays_legal_and_loses_little(loss, monkeypatch):
+    monkeypatch.setattr(walls, "LOSS_PER_RAD", loss)
     # a diagonal wall: its boundary is a staircase, a right angle at every cell
     rows, cols = np.mgrid[:40, :40]
     blocked = cols > rows + 10  # a wall at 45 degrees, the room below it
@@ -82,10 +85,11 @@ def test_pulling_a_staircase_straight_turns_less_stays_legal_and_loses_little():
     assert len(bad_steps(pulled, space.reachable)) == 0 and space.reachable[pulled[:, 0], pulled[:, 1]].all()
     assert (pulled[0] == trace.points[0]).all() and (pulled[-1] == trace.points[-1]).all()
     before, after = rotations(trace.points)[1], rotations(pulled)[1]
-    assert after < 0.5 * before
     lost = (strip & (footprint_passes(trace.points, strip.shape, space.radius) > 0)
             & (footprint_passes(pulled, strip.shape, space.radius) == 0)).sum()
-    assert lost <= LOSS_PER_RAD * (before - after)
+    assert lost <= loss * (before - after)
+    if loss:  # allowed to give up a few cells at depth exactly r, the staircase goes
+        assert after < 0.5 * before
 
 
 def test_lanes_are_straight_a_tool_width_apart_and_stop_where_the_walls_took_over():

@@ -52,8 +52,10 @@ PULL_SPAN = 40
 
 #: string pulling may give up this many strip cells per radian of turning it saves (a
 #: staircase along a diagonal wall is a right angle per cell; its corner cells reach a few
-#: cells at depth exactly r that nothing else reaches)
-LOSS_PER_RAD = 2.0
+#: cells at depth exactly r that nothing else reaches). 0: none, since the whole path is
+#: pulled straight again after assembly (:mod:`.smooth`), which keeps every covered cell;
+#: measured on 8 plans, 2 cost 5 % more time and 0.3 points of coverage
+LOSS_PER_RAD = 0.0
 
 _EIGHT = np.ones((3, 3), bool)
 
