@@ -100,7 +100,7 @@ def test_resume_after_sigkill_loses_and_doubles_nothing(tmp_path, capsys):
     before = len(read_rows(csv))
     assert 4 <= before < 24
     code, stdout, _ = run(capsys, *argv, "--resume")
-    assert code == 0 and f"{24 - before} run now, {before} kept from before" in stdout
+    assert code == 0 and f"{24 - before} run now in " in stdout and f" s, {before} kept from before" in stdout
     rows = read_rows(csv)
     keys = [r["key"] for r in rows]
     assert len(keys) == len(set(keys)) == 24

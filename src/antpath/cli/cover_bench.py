@@ -156,6 +156,6 @@ def run(args: argparse.Namespace) -> int:
                        command=command_line(args))
     print(summary_table(done.rows))
     kept = f", {done.campaign.skipped} kept from before" if done.campaign.skipped else ""
-    print(f"\n{len(done.maps)} maps, {done.campaign.total} runs ({done.campaign.ran} run now{kept}); "
-          f"rows {done.csv}, report {done.report}")
+    print(f"\n{len(done.maps)} maps, {done.campaign.total} runs ({done.campaign.ran} run now in "
+          f"{done.campaign.seconds:.1f} s{kept}); rows {done.csv}, report {done.report}")
     return EXIT_FOUND
