@@ -27,6 +27,7 @@ from .aco.presets import PRESETS
 from .errors import AntpathWarning, GoalOccupied, InvalidParameter, NoPath, StartOccupied
 from .grid import Cell, GridMap, as_grid
 from .result import PlanResult
+from .smoothing import polyline_length, polyline_turns, smooth_path
 
 #: exact planners by name; colony presets are added from :mod:`antpath.aco.presets`
 EXACT_PLANNERS: dict[str, Callable[..., PlanResult]] = {
@@ -208,6 +209,7 @@ def plan(
     on_iteration: Callable[..., None] | None = None,
     optimum: bool = True,
     threads: int = 1,
+    smooth: bool = False,
     **parameters: Any,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` (default: top-left to bottom-right corner).
@@ -232,6 +234,10 @@ def plan(
         ``result.optimum_seconds``); False skips it. Exact planners are their own optimum.
     threads : int
         Colonies: walk each iteration's ants on this many threads (0: every core); the same result for any number.
+    smooth : bool
+        Also shorten the found path by line of sight (:mod:`antpath.smoothing`):
+        ``result.smoothed_path`` (any-angle, cell centres), ``smoothed_length`` (cells,
+        Euclidean) and ``smoothed_turns`` beside the grid path's ``length`` and ``turns``.
     **parameters
         Colony parameters (``ants``, ``iterations``, ``alpha``, ``beta``, ``rho``, ...).
 
@@ -270,6 +276,12 @@ def plan(
                                  look=raise_on_no_path, threads=check_threads(threads))
     if not exists and raise_on_no_path:
         raise NoPath(f"no path joins start {start} and goal {goal} on this map")
+    if not isinstance(smooth, bool):
+        raise InvalidParameter(f"smooth must be True or False, got {smooth!r}")
+    if smooth and result.found:
+        result.smoothed_path = smooth_path(grid.blocked, result.path, corner_cutting=rule["corner_cutting"])
+        result.smoothed_length = polyline_length(result.smoothed_path)
+        result.smoothed_turns = polyline_turns(result.smoothed_path)
     if result.found and not math.isfinite(result.length):  # pragma: no cover - guard
         raise AssertionError("planner reported a path of infinite length")
     return result

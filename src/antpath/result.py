@@ -64,6 +64,11 @@ class PlanResult:
     optimum_seconds: float | None = None
     #: final pheromone (cells x 8) of a colony run, for heat maps; not serialised
     pheromone: Any = field(default=None, repr=False)
+    #: with ``plan(smooth=True)``: the path shortened by line of sight (any-angle vertices,
+    #: cell centres), its Euclidean length in cells and its turns; ``path`` stays the grid path
+    smoothed_path: list | None = None
+    smoothed_length: float | None = None
+    smoothed_turns: int | None = None
 
     @property
     def length_m(self) -> float:
@@ -104,4 +109,9 @@ class PlanResult:
             out["first_best_iteration"] = self.first_best_iteration
         if self.history is not None:
             out["history"] = self.history
+        if self.smoothed_path is not None:
+            out["smoothed_path"] = [[int(r), int(c)] for r, c in self.smoothed_path]
+            out["smoothed_length"] = self.smoothed_length
+            out["smoothed_length_m"] = None if self.smoothed_length is None else self.smoothed_length * self.resolution
+            out["smoothed_turns"] = self.smoothed_turns
         return json_ready(out)

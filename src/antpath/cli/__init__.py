@@ -190,6 +190,11 @@ def add_plan_parser(subparsers: Any) -> None:
         "--no-optimum", action="store_true",
         help="colonies: skip the exact yardstick (one A* after the run); optimal and gap are then unknown",
     )
+    p.add_argument(
+        "--smooth", action="store_true",
+        help="also shorten each path by line of sight (any-angle segments between cell centres through free "
+             "cells only); the table gives the grid path's length and turns beside the smoothed ones",
+    )
     p.add_argument("--force", action="store_true",
                    help="replace an existing --plot/--animate file that antpath did not write (never an input)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout instead of the table")
@@ -228,8 +233,9 @@ def _format_number(x: float | None, digits: int = 4) -> str:
 def format_table(map_label: str, grid: GridMap, results: Sequence[PlanResult]) -> str:
     """The human-readable table: one row per planner; lengths also in metres when the map has a resolution."""
     metres = bool(grid.resolution_declared)
+    smooth = any(r.smoothed_length is not None for r in results)
     header = ("map", "size", "algorithm", "found", "length", "optimal", *(("length m", "optimal m") if metres else ()),
-              "gap %", "turns", "seconds", "seed")
+              "gap %", "turns", *(("smoothed", "turns") if smooth else ()), "seconds", "seed")
     rows = [header]
     for r in results:
         gap = r.gap
@@ -245,6 +251,9 @@ def format_table(map_label: str, grid: GridMap, results: Sequence[PlanResult]) -
             *(in_metres if metres else ()),
             "-" if gap is None else f"{100 * gap:.2f}",
             str(r.turns) if r.found else "-",
+            *((_format_number(None if r.smoothed_length is None else
+                              r.smoothed_length * (grid.resolution if metres else 1.0), 2 if metres else 4),
+               "-" if r.smoothed_turns is None else str(r.smoothed_turns)) if smooth else ()),
             f"{r.seconds:.3f}",
             "-" if r.seed is None else str(r.seed),
         ))
@@ -278,7 +287,8 @@ def _plan_all(args: argparse.Namespace, grid: GridMap, start: Cell, goal: Cell, 
     colony_names = set(colony_presets())
     colony_params = dict(colony_parameters(args))
     common = dict(connectivity=args.connectivity, corner_cutting=args.corner_cutting,
-                  robot_radius=args.robot_radius, robot_radius_m=args.robot_radius_m, threads=args.threads)
+                  robot_radius=args.robot_radius, robot_radius_m=args.robot_radius_m, threads=args.threads,
+                  smooth=args.smooth)
     if args.seed is not None and args.algorithm in EXACT_PLANNERS:
         warnings.warn(f"--seed has no effect: {args.algorithm} is exact and draws nothing at random",
                       AntpathWarning, stacklevel=2)
