@@ -194,6 +194,16 @@ def _colony(grid: GridMap, start: Cell, goal: Cell, rule: dict[str, Any], config
     return result, _yardstick(grid, start, goal, rule, result)
 
 
+def _smooth(result: PlanResult, grid: GridMap, rule: dict[str, Any], smooth: Any) -> None:
+    """With ``smooth``, put the path shortened by line of sight beside the grid path."""
+    if not isinstance(smooth, bool):
+        raise InvalidParameter(f"smooth must be True or False, got {smooth!r}")
+    if smooth and result.found:
+        result.smoothed_path = smooth_path(grid.blocked, result.path, corner_cutting=rule["corner_cutting"])
+        result.smoothed_length = polyline_length(result.smoothed_path)
+        result.smoothed_turns = polyline_turns(result.smoothed_path)
+
+
 def plan(
     grid: GridMap | Any,
     start: Cell | None = None,
@@ -216,28 +226,24 @@ def plan(
 
     Parameters
     ----------
-    grid : GridMap or array-like
-        The map (:func:`antpath.load_map`), or a 2-D array or list of lists (True / nonzero = obstacle).
+    grid : GridMap or array-like (a 2-D array or list of lists: True / nonzero = obstacle)
     algorithm : str
         ``dijkstra``, ``astar`` or a colony preset (``aco``, ``tiaco``, ``acs``, ``mmas``, ...).
     seed : int
-        Colonies' random seed: the same seed, the same result bit for bit; without one a
-        fresh seed is drawn and returned in ``result.seed``. Exact planners ignore it.
+        Colonies' seed (the same seed, the same result; default: drawn, in ``result.seed``).
     robot_radius, robot_radius_m : float
         Inflate obstacles by this radius in cells or metres before planning.
     raise_on_no_path : bool
         Raise :class:`antpath.errors.NoPath` instead of returning ``found=False``.
     on_iteration : callable
-        Colonies: called with an :class:`antpath.aco.colony.IterationView` after every iteration.
+        Colonies: called with an :class:`antpath.aco.colony.IterationView` after each iteration.
     optimum : bool
-        Colonies: the exact optimum beside the result (one A* after the run, timed in
-        ``result.optimum_seconds``); False skips it. Exact planners are their own optimum.
+        Colonies: the exact optimum beside the result (one A*, ``result.optimum_seconds``).
     threads : int
-        Colonies: walk each iteration's ants on this many threads (0: every core); the same result for any number.
+        Colonies: ants walked on this many threads (0: every core); the same result for any number.
     smooth : bool
-        Also shorten the found path by line of sight (:mod:`antpath.smoothing`):
-        ``result.smoothed_path`` (any-angle, cell centres), ``smoothed_length`` (cells,
-        Euclidean) and ``smoothed_turns`` beside the grid path's ``length`` and ``turns``.
+        Also the path shortened by line of sight (:mod:`antpath.smoothing`): ``smoothed_path``,
+        ``smoothed_length`` and ``smoothed_turns`` beside ``path``, ``length`` and ``turns``.
     **parameters
         Colony parameters (``ants``, ``iterations``, ``alpha``, ``beta``, ``rho``, ...).
 
@@ -259,10 +265,8 @@ def plan(
     InvalidParameter
         An unknown algorithm, a bad seed, thread count or colony parameter, colony parameters for an exact planner,
         a radius in cells and metres (or in metres without a resolution), corner cutting under connectivity 4.
-    InvalidMap
-        An array that is not a 2-D grid of numbers or booleans.
-    MapTooLarge
-        When the run or the exact optimum would not fit in memory (checked before either).
+    InvalidMap, MapTooLarge
+        An array that is not a 2-D grid; a run or optimum that would not fit in memory (checked first).
     NoPath
         Only with ``raise_on_no_path=True``, when no path joins start and goal.
     """
@@ -276,12 +280,7 @@ def plan(
                                  look=raise_on_no_path, threads=check_threads(threads))
     if not exists and raise_on_no_path:
         raise NoPath(f"no path joins start {start} and goal {goal} on this map")
-    if not isinstance(smooth, bool):
-        raise InvalidParameter(f"smooth must be True or False, got {smooth!r}")
-    if smooth and result.found:
-        result.smoothed_path = smooth_path(grid.blocked, result.path, corner_cutting=rule["corner_cutting"])
-        result.smoothed_length = polyline_length(result.smoothed_path)
-        result.smoothed_turns = polyline_turns(result.smoothed_path)
+    _smooth(result, grid, rule, smooth)
     if result.found and not math.isfinite(result.length):  # pragma: no cover - guard
         raise AssertionError("planner reported a path of infinite length")
     return result

@@ -31,7 +31,7 @@ from collections.abc import Sequence
 import numpy as np
 from numba import njit
 
-Cell = tuple[int, int]
+from .grid import Cell
 
 #: the farthest visible vertex is looked for until this many vertices in a row are hidden
 MISSES = 32

@@ -87,28 +87,19 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
         See :func:`antpath.coverage.rooms.segment_rooms`.
     sweep_angle : "auto", 0 or 90
         Lanes along x (0) or y (90); ``auto``: per room, the one quicker to sweep.
-    edges : bool
-        Walls first (default): one pass along every wall and piece of furniture of each room
-        before its lanes; False: lanes alone, the strips beside walls left to the mop-up.
-    order : "aco", "nn2opt", "yardstick", "best" or "greedy"
-        Ordering method; ``best`` keeps the cheapest of the first three per room, ``greedy``
-        is plain nearest neighbour (a baseline).
+    edges, mopup, smooth : bool
+        Walls first (default; False: lanes alone, the strips left to the mop-up); visit what
+        walls and lanes left; pull the path straight by line of sight (:mod:`.smooth`).
+    order : "aco", "nn2opt", "yardstick", "best" (the cheapest of those) or "greedy" (a baseline)
     seed : int, optional
     lane_overlap_m : float
-        Metres by which neighbouring lanes overlap (default 0: lanes a tool width apart; the
-        raster already shares one cell column between them, see :mod:`.lanes`).
+        Metres by which neighbouring lanes overlap (default 0, see :mod:`.lanes`).
     speed_mps, turn_speed_radps : float
         Speeds of the execution time.
     max_room_m2 : float or None
-        Rooms above this area are cleaned zone by zone (default 60 m^2; None: never).
-    mopup : bool
-        Visit what the wall passes and lanes left unswept (default).
-    smooth : bool
-        Pull the assembled path straight by line of sight (default; :mod:`.smooth`): an
-        any-angle polyline whose vertices are cell centres; False keeps 8-connected moves.
+        Rooms above this area are cleaned zone by zone (default 150 m^2; None: never).
     yardstick : bool
-        Solve every instance with the yardstick too (``yardstick_cost``; its time is
-        ``stage_seconds["yardstick"]``, outside ``seconds``).
+        The yardstick's plan beside (``yardstick_cost``; its seconds apart, outside ``seconds``).
     yardstick_budget_s, progress
         The yardstick's seconds in all (10; None: no limit), a hook called with each stage's name.
     **order_parameters
@@ -140,8 +131,7 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
                                     tool_width=tool_width, tool_width_m=tool_width_m, keepout=keepout)
     with clock("rooms"):
         labels = segment_rooms(space, rooms, max_room_m2=max_room_m2)
-    overlap_cells = _overlap_cells(lane_overlap_m, grid.resolution)
-    spacing = lane_spacing(space.tool_width, overlap_cells)
+    spacing = lane_spacing(space.tool_width, _overlap_cells(lane_overlap_m, grid.resolution))
     timer = Timer(grid.resolution, speed_mps, turn_speed_radps)
     tasks = room_tasks(space, labels, angles, spacing, edges=edges, timer=timer, clock=clock)
     plan = _Plan(space, tasks, timer, order, seed, yardstick, mopup, order_parameters, clock, smooth)
@@ -151,12 +141,11 @@ def cover(grid: GridMap, start=None, *, robot_radius_m=None, robot_radius=None, 
         m = evaluate(path, radius=space.radius, sweepable=space.sweepable, free=space.free,
                      resolution=grid.resolution, speed_mps=speed_mps, turn_speed_radps=turn_speed_radps)
     total = time.perf_counter() - t_start - plan.yardstick_seconds - plan.compile_seconds
-    cell_labels = _cell_labels(space, tasks)
     options = dict(lane_spacing_cells=spacing, lane_spacing_m=spacing * grid.resolution, lane_overlap_m=lane_overlap_m,
                    rooms=rooms if isinstance(rooms, str) else "labels", sweep_angle=sweep_angle, edges=edges,
                    order=order, speed_mps=speed_mps, turn_speed_radps=turn_speed_radps, keepout=keepout is not None,
                    yardstick=yardstick, max_room_m2=max_room_m2, mopup=mopup, smooth=smooth, **order_parameters)
-    return _result(grid, space, plan, m, labels, cell_labels, options, total, warm, clock, seed)
+    return _result(grid, space, plan, m, labels, _cell_labels(space, tasks), options, total, warm, clock, seed)
 
 
 def _overlap_cells(lane_overlap_m, resolution: float) -> float:
