@@ -124,7 +124,8 @@ def measure(label: str, grid: antpath.GridMap, keepout, radius_m: float, args: a
     bad = ~r.reachable[path[:, 0], path[:, 1]]
     if r.forbidden is not None:
         bad |= np.asarray(r.forbidden)[path[:, 0], path[:, 1]]
-    problems = validate_cover_path(path, r.reachable, dock=r.start, forbidden=r.forbidden, limit=10**9)
+    problems = validate_cover_path(path, r.reachable, dock=r.start, forbidden=r.forbidden, limit=10**9,
+                                   blocked=~r.free, radius=r.parameters["robot_radius_cells"])
     sweepable_m2 = int(r.sweepable.sum()) * grid.resolution**2
     strip = float((r.sweepable & ~r.reachable).sum() / max(1, r.sweepable.sum()))
     cleaned_m2 = r.counts["covered"] * grid.resolution**2
@@ -216,7 +217,7 @@ def ablation(n_plans: int) -> None:
         yard = sum(y.cost for y in ys)
         plans.append((r.instances, yard, sum(solve(inst, "nn2opt").cost for inst in r.instances)))
         exact = sum(y.optimal for y in ys)
-        print(f"  generated seed {seed}: {len(r.instances)} rooms, {r.counts['cells']} cells, yardstick {yard:.2f} m "
+        print(f"  generated seed {seed}: {len(r.instances)} rooms, {r.counts['cells']} cells, yardstick {yard:.2f} s "
               f"(proven optimal in {exact} of {len(ys)} rooms)", file=sys.stderr, flush=True)
     print(f"| colony (r = {ABLATION_RADIUS_M:g} m, {n_plans} generated plans x {len(ABLATION_SEEDS)} seeds) "
           "| median gap to yardstick | worst gap | median gap to nn2opt | pairs <= yardstick "
