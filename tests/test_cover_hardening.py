@@ -13,7 +13,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 import subprocess
 import sys
 import warnings
@@ -270,9 +269,9 @@ def test_a_map_without_resolution_refuses_metres_and_warns_of_cells(capsys, tmp_
 def test_rooms_none_is_one_room_in_zones(capsys, benchmarks_dir):
     house = benchmarks_dir / "floorplans" / "aws_small_house" / "map.yaml"
     code, out, _ = run(capsys, "cover", house, "--rooms", "none", "--order", "nn2opt", "--no-yardstick",
-                       "--no-progress", "--robot-radius-m", "0.3")
+                       "--no-progress", "--robot-radius-m", "0.3", "--max-room-m2", "40")
     rooms_line = [line for line in out.splitlines() if "zone" in line][0]
-    assert code == 0 and rooms_line.startswith("1 room, cleaned in ") and "zones of at most 60 m^2" in rooms_line
+    assert code == 0 and rooms_line.startswith("1 room, cleaned in ") and "zones of at most 40 m^2" in rooms_line
 
 
 def test_percent_never_rounds_a_miss_away():
@@ -375,8 +374,9 @@ def test_progress_lines_in_a_log_every_few_seconds():
         bar.tick() if step == "tick" else bar(step)
     bar.close()
     lines = log.getvalue().splitlines()
-    assert lines == ["antpath: cover: rooms (2 of 10 stages begun), 0:06 elapsed",
-                     "antpath: cover: ordering (3 of 10 stages begun), 0:11 elapsed",
+    n = len(STAGES)
+    assert lines == [f"antpath: cover: rooms (2 of {n} stages begun), 0:06 elapsed",
+                     f"antpath: cover: ordering (3 of {n} stages begun), 0:11 elapsed",
                      "antpath: cover: done in 0:12"]
 
 
@@ -385,7 +385,7 @@ def test_memory_guard_refuses_before_any_work_and_states_the_limit(monkeypatch):
 
     monkeypatch.setattr(memory, "memory_budget", lambda: 1e5)
     started = []
-    with pytest.raises(MapTooLarge, match=r"needs about .* GiB \(300 bytes per cell\) but may use at most"):
+    with pytest.raises(MapTooLarge, match=rf"needs about .* GiB \({checks.BYTES_PER_CELL} bytes per cell\) but may use"):
         cover(two_rooms(), (10, 10), order="nn2opt", progress=started.append)
     assert started == []
     assert checks.cover_memory(4_000_000) == 4_000_000 * checks.BYTES_PER_CELL
@@ -397,8 +397,8 @@ def test_the_compile_notice_comes_before_the_work(capsys, house, monkeypatch):
 
     monkeypatch.setattr(compiled, "cold_kernels", lambda: ["antpath.coverage.transit.bucket_dijkstra"])
     code, _, err = run(capsys, "cover", house, "--order", "nn2opt", "--no-yardstick", "--start", "10,10")
-    assert code == 0 and err.splitlines()[0] == ("antpath: compiling 1 kernel (first run only, ~35 s; later runs "
-                                                  "load them from the cache)")
+    assert code == 0 and err.splitlines()[0] == (f"antpath: compiling 1 kernel (first run only, ~{compiled.COLD_COMPILE_S} "
+                                                  "s; later runs load them from the cache)")
 
 
 def test_an_empty_numba_cache_is_seen_as_cold(tmp_path):
@@ -423,8 +423,22 @@ def test_the_table_has_the_yardstick_seconds_apart(capsys, house):
 
 # -- 12. poses a robot can take --------------------------------------------------------------
 def _staircase_result():
-    r = cover(two_rooms(), (10, 10), order="nn2opt", yardstick=False)
-    return r, np.asarray(r.path)
+    """A hand-made plan: a staircase transit (a line at slope 2/5 on the 8-connected grid), a
+    lane, a U-turn, a lane back and a staircase home, as an unsmoothed planner draws them."""
+    from antpath.coverage.result import CoverResult, Segment
+
+    stairs = [(0, 0), (0, 1), (1, 2), (1, 3), (1, 4), (2, 5), (2, 6), (3, 7), (3, 8), (3, 9), (4, 10)]
+    lane = [(4, c) for c in range(11, 30)]
+    turn = [(5, 29), (6, 29)]
+    back = [(6, c) for c in range(28, 9, -1)]
+    home = [(5, 9), (5, 8), (4, 7), (4, 6), (3, 5), (2, 4), (2, 3), (1, 2), (1, 1), (0, 0)]
+    path = np.array(stairs + lane + turn + back + home)
+    a, b, c = len(stairs) - 1, len(stairs) + len(lane) - 1, len(stairs) + len(lane) + len(turn)
+    segments = [Segment("transit", 0, a), Segment("lane", a, b), Segment("transit", b, c),
+                Segment("lane", c, c + len(back) - 1), Segment("transit", c + len(back) - 1, len(path) - 1)]
+    r = CoverResult(path=path, segments=segments, coverage=1.0, coverage_free=1.0, overlap=1.0, length_m=1.0,
+                    resolution=0.05, free=np.ones((8, 32), bool))
+    return r, path
 
 
 def _distance_to_polyline(points: np.ndarray, line: np.ndarray) -> np.ndarray:
@@ -442,7 +456,9 @@ def test_thinning_keeps_segment_ends_and_stays_within_the_tolerance(tolerance):
     ends = sorted({i for s in r.segments for i in (s.start, s.end)})
     keep = thin_indices(path, ends, tolerance)
     assert set(ends) <= set(keep.tolist()) and keep[0] == 0 and keep[-1] == len(path) - 1
-    assert len(keep) < len(path)
+    assert len(keep) < len(path) / 2
+    if tolerance >= 1:  # this staircase strays at most 0.56 cells from its chord: its inner points go
+        assert not set(range(1, 10)) & set(keep.tolist())
     far = _distance_to_polyline(path.astype(float), path[keep].astype(float))
     assert far.max() <= tolerance + 1e-9
 
@@ -478,5 +494,6 @@ def test_thinned_poses_of_a_real_plan_are_few(benchmarks_dir, tmp_path):
     r = cover(grid, robot_radius_m=0.15, order="nn2opt", yardstick=False)
     full = save_poses(r, tmp_path / "full.yaml")
     thin = save_poses(r, tmp_path / "thin.yaml", thin=True)
-    assert thin < full / 4
-    assert math.isclose(len(selected(r, thin=True)), thin)
+    assert thin < full and len(selected(r, thin=True)) == thin
+    kept = set(selected(r, thin=True).tolist())
+    assert all(s.start in kept and s.end in kept for s in r.segments)

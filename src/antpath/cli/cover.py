@@ -26,6 +26,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..coverage.rooms import MAX_ROOM_M2
 from ..errors import InvalidParameter, OutputWriteError, OutsideMap
 from .numbers import ascii_float, ascii_int
 
@@ -169,7 +170,7 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--sweep-angle", default="auto", choices=("auto", "0", "90"),
                    help="lane direction per room: auto (default), 0 (along x) or 90 (along y)")
     p.add_argument("--max-room-m2", type=area_or_none, metavar="A|none",
-                   help="rooms above A m^2 are cleaned zone by zone (default 60; none: never)")
+                   help=f"rooms above A m^2 are cleaned zone by zone (default {MAX_ROOM_M2:g}; none: never)")
     p.add_argument("--no-edges", action="store_true",
                    help="no wall passes: lanes alone, the strips beside walls left to the mop-up (a baseline)")
     p.add_argument("--edges", action="store_true", help=argparse.SUPPRESS)  # walls first is the default now
@@ -215,7 +216,6 @@ def cover_options(args: argparse.Namespace) -> dict[str, Any]:
     """
     from ..coverage.checks import check_cover_options
     from ..coverage.order.yardstick import BUDGET_S
-    from ..coverage.rooms import MAX_ROOM_M2
 
     options = dict(robot_radius_m=args.robot_radius_m, robot_radius=args.robot_radius, tool_width_m=args.tool_width_m,
                    keepout=args.keepout, rooms=args.rooms,

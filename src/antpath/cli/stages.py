@@ -94,7 +94,7 @@ class StageProgress:
         self.stage, self.reached = stage, min(len(self._seen), len(self.stages))
         if self._bar is not None:
             self._bar.set_description_str(f"{self.label}: {stage}", refresh=False)
-            self._bar.n = min(self.reached - 1, len(self.stages))
+            self._bar.n = self.reached
             self._bar.refresh()
 
     def line(self) -> str:

@@ -13,7 +13,7 @@ Examples
 >>> isinstance(cold_kernels(), list)
 True
 >>> compile_notice(["a", "b"])
-'compiling 2 kernels (first run only, ~35 s; later runs load them from the cache)'
+'compiling 2 kernels (first run only, ~30 s; later runs load them from the cache)'
 """
 
 from __future__ import annotations
@@ -22,10 +22,10 @@ import importlib
 import pkgutil
 import sys
 
-#: seconds a cold start compiles, measured with an empty numba cache:
-#: ``NUMBA_CACHE_DIR=$(mktemp -d) antpath cover ../shared/benchmarks/floorplans/aws_small_house/map.yaml --json``
-#: (``compile_seconds``; docs/coverage.md, "First run")
-COLD_COMPILE_S = 35
+#: seconds a cold start compiles: the same ``antpath cover`` of aws_small_house with an empty
+#: numba cache and then with the cache it left took 36.8 and 8.7 s on the shared 2-core
+#: machine (load about 5; docs/coverage.md, "First run" has the command)
+COLD_COMPILE_S = 30
 
 
 def _dispatchers() -> list:

@@ -6,7 +6,8 @@
   takes them), every numeric option and switch checked (:mod:`.checks`: one line naming
   the option), the memory a plan of this map needs checked against 80 % of physical memory;
 - during: the yardstick's time bounded over the whole plan (``yardstick_budget_s``,
-  :func:`.order.yardstick.budget`), the rooms as segmented recorded (:data:`.rooms.RECORD`);
+  :func:`.order.yardstick.budget`: the comparison's solves, and the ordering's own with
+  ``order="yardstick"`` or ``"best"``), the rooms as segmented recorded (:data:`.rooms.RECORD`);
 - after: ``result.unreachable`` (:func:`.reach.unreachable_report`: the free floor no plan
   can clean, where and why), ``result.warnings`` (one line each, also issued as
   :class:`~antpath.errors.AntpathWarning`: the robot reaches little, a tool wider than the
@@ -26,6 +27,7 @@ from __future__ import annotations
 
 import functools
 import inspect
+import math
 import warnings
 from collections.abc import Callable
 from typing import Any
@@ -39,7 +41,7 @@ from .rooms import RECORD
 from .words import count
 
 #: the options the edge reads from a ``cover`` call (and their defaults where cover has none)
-_EDGE_DEFAULTS = {"yardstick_budget_s": BUDGET_S, "yardstick": True}
+_EDGE_DEFAULTS = {"yardstick_budget_s": BUDGET_S}
 #: the unreachable regions kept in a result: every region the robot would fit in, and the
 #: largest others up to this many (a real map has hundreds of slivers under furniture)
 KEPT_REGIONS = 50
@@ -74,7 +76,7 @@ def finish(result, record: dict, plan_budget) -> None:
     else:  # pragma: no cover - a pipeline that never segmented rooms
         lines = [_tool_warning(result)]
     if plan_budget is not None:
-        result.parameters["yardstick_budget_s"] = plan_budget.seconds
+        result.parameters["yardstick_budget_s"] = None if math.isinf(plan_budget.seconds) else plan_budget.seconds
         result.counts["yardstick_over_budget"] = plan_budget.spent
         if plan_budget.spent:
             lines.append(f"the yardstick's budget of {plan_budget.seconds:g} s ran out: "
@@ -112,11 +114,9 @@ def public_edge(cover: Callable[..., Any]) -> Callable[..., Any]:
         record: dict = {}
         token = RECORD.set(record)
         try:
-            if checked_options.get("yardstick", True):
-                with budget(seconds, expected=lambda: record.get("zones")) as plan_budget:
-                    result = cover(*bound.args, **bound.kwargs)
-            else:
-                plan_budget = None
+            # every yardstick solve of the plan shares the budget: the comparison's, and the
+            # ordering's own with order="yardstick" or "best"
+            with budget(seconds, expected=lambda: record.get("zones")) as plan_budget:
                 result = cover(*bound.args, **bound.kwargs)
         finally:
             RECORD.reset(token)

@@ -345,7 +345,8 @@ def _start(grid: GridMap, admissible: np.ndarray, start: Cell | None) -> tuple[C
         near = _nearest(grid, rows, cols, cell)
         raise StartNotReachable(
             f"start {cell[0]},{cell[1]} is not reachable by the robot (too close to an obstacle or "
-            f"keepout zone for its radius); the nearest reachable cell is {near[0]},{near[1]}"
+            f"keepout zone for its radius); the nearest reachable cell is {near[0]},{near[1]} "
+            f"(--start {near[0]},{near[1]}; start=({near[0]}, {near[1]}) in Python)"
         )
     return cell, False
 
