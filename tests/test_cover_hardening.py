@@ -497,3 +497,18 @@ def test_thinned_poses_of_a_real_plan_are_few(benchmarks_dir, tmp_path):
     assert thin < full and len(selected(r, thin=True)) == thin
     kept = set(selected(r, thin=True).tolist())
     assert all(s.start in kept and s.end in kept for s in r.segments)
+
+
+def test_a_large_map_states_its_memory_and_the_limit_before_the_work():
+    from types import SimpleNamespace
+
+    from antpath.cli.cover import announce
+
+    log = io.StringIO()
+    announce(SimpleNamespace(n_cells=4_000_000), True, stream=log)
+    first = log.getvalue().splitlines()[0]
+    assert first.startswith("antpath: cover: 4,000,000 cells: about 1.8 GiB of memory (480 bytes per cell)")
+    assert "within the limit of 80 % of the machine's" in first
+    quiet = io.StringIO()
+    announce(SimpleNamespace(n_cells=4_000_000), False, stream=quiet)
+    assert quiet.getvalue() == ""
