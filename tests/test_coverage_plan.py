@@ -163,15 +163,21 @@ def test_generated_floor_plans(seed, check_cover):
         assert not r.covered[plan.keepout].any()
 
 
-def test_a_cell_that_widens_past_an_obstacle(check_cover):
-    # a thin obstacle: the cell above it goes on past its end and widens; the lanes are
-    # spread over the cell's columns, so a strip of its widened part can lie farther than r
-    # from every lane (a known gap of the mutual-best cells, docs/coverage.md): >= 99 %
-    blocked = np.zeros((60, 80), bool)
-    blocked[28:32, 10:40] = True
-    r = check_cover(cover(GridMap(blocked, resolution=0.05), (5, 5), robot_radius_m=0.15, sweep_angle=90,
+@pytest.mark.parametrize("short_lanes", [True, False])
+def test_a_cell_that_widens_past_an_obstacle(short_lanes, check_cover, monkeypatch):
+    # a thin obstacle: the cell beside it goes on past its end and widens there; a lane clipped
+    # to its own column's interval leaves a strip beside the obstacle's end (issue 16 item 13:
+    # the long interior wall of aws_small_house at r = 0.1 m); a short lane takes it
+    from antpath.coverage import lanes
+
+    if not short_lanes:
+        monkeypatch.setattr(lanes, "MIN_LEFT", 10**9)
+    blocked = np.zeros((60, 120), bool)
+    blocked[28:32, 10:60] = True
+    r = check_cover(cover(GridMap(blocked, resolution=0.05), (5, 5), robot_radius_m=0.1, sweep_angle=90,
                           rooms="none", max_room_m2=None, order="nn2opt", yardstick=False))
-    assert r.coverage >= 0.99
+    missed = int((r.sweepable & ~r.covered).sum())
+    assert (missed == 0) if short_lanes else (missed >= 10)
 
 
 @pytest.mark.parametrize("blocked, radius", [

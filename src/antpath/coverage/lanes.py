@@ -12,7 +12,10 @@ Placement, by what is still unswept. The cells the wall passes did not sweep (``
 are each assigned to one decomposition cell; in each cell, lanes are laid greedily across
 its columns: the first column holding an unswept cell not yet within reach of a lane gets a
 lane ``h = spacing - floor(r) - 1`` columns beyond it (so consecutive lanes are ``spacing``
-apart where the unswept floor is continuous), clipped to the cell. Each lane runs only over
+apart where the unswept floor is continuous), clipped to the cell; where the cell widens past an obstacle and a
+lane clipped to its own column's interval cannot reach the cells beside it, a short lane on
+the column holding most of them takes them (``MIN_LEFT`` = 16 cells or more in it: fewer are
+left to the mop-up, a short lane costs a reversal). Each lane runs only over
 the rows of the unswept cells it is the first to reach (its ends trimmed to them), never
 wall to wall, so lanes stop where the wall pass took over. No hooks, no joins along walls.
 
@@ -54,6 +57,10 @@ class Lane:
     @property
     def cells(self) -> int:
         return self.bottom - self.top + 1
+
+
+#: cells beside a lane's clipped end (in one column) that get a short lane of their own
+MIN_LEFT = 16
 
 
 @dataclass(frozen=True)
@@ -108,23 +115,56 @@ def place_lanes(cell: BCell, unswept: np.ndarray, radius: float, spacing: int) -
     """
     reach = math.floor(radius + 1e-9)
     ahead = max(0, min(reach, spacing - reach - 1))
-    cols = np.arange(cell.c0, cell.c1 + 1)
-    band = unswept[:, cell.c0:cell.c1 + 1]
-    has = band.any(axis=0)
+    left = unswept[:, cell.c0:cell.c1 + 1].copy()  # unswept cells no lane reaches yet
+    n = cell.c1 - cell.c0 + 1
+    has = left.any(axis=0)
     lanes: list[Lane] = []
     x = 0
     while True:
-        left = np.flatnonzero(has[x:])
-        if not len(left):
-            return lanes
-        first = x + int(left[0])
-        k = min(first + ahead, len(cols) - 1)
-        last = min(k + reach, len(cols) - 1)
-        rows = np.flatnonzero(band[:, first:last + 1].any(axis=1))
-        col = int(cols[k])
-        lo, hi = cell.top(col), cell.bottom(col)
-        lanes.append(Lane(col, min(max(int(rows[0]), lo), hi), max(min(int(rows[-1]), hi), lo)))
+        cols = np.flatnonzero(has[x:])
+        if not len(cols):
+            break
+        first = x + int(cols[0])
+        k = min(first + ahead, n - 1)
+        last = min(k + reach, n - 1)
+        lanes.append(_lane(cell, left, k, first, last))
         x = last + 1
+    for lane in lanes:
+        _reached(left, lane, cell.c0, radius)
+    # where the cell widens past an obstacle, a lane clipped to its own column's interval does
+    # not reach the cells beside it: a short lane on the column holding most of them does
+    for _ in range(n):
+        counts = left.sum(axis=0)
+        if counts.max(initial=0) < MIN_LEFT:
+            break
+        k = int(np.argmax(counts))
+        lane = _lane(cell, left, k, k, k)
+        before = int(left.sum())
+        _reached(left, lane, cell.c0, radius)
+        if int(left.sum()) == before:
+            left[:, k] = False  # outside every interval of the cell: left to the mop-up
+            continue
+        lanes.append(lane)
+    return sorted(lanes, key=lambda lane: lane.col)
+
+
+def _lane(cell: BCell, left: np.ndarray, k: int, first: int, last: int) -> Lane:
+    """The lane on cell column ``k`` over the rows of the cells left in columns first..last, within the cell."""
+    rows = np.flatnonzero(left[:, first:last + 1].any(axis=1))
+    col = cell.c0 + k
+    lo, hi = cell.top(col), cell.bottom(col)
+    return Lane(col, min(max(int(rows[0]), lo), hi), max(min(int(rows[-1]), hi), lo))
+
+
+def _reached(left: np.ndarray, lane: Lane, c0: int, radius: float) -> None:
+    """Clear the cells within ``radius`` of the lane (its centres, top to bottom) from ``left``."""
+    reach = math.floor(radius + 1e-9)
+    for dc in range(-reach, reach + 1):
+        j = lane.col - c0 + dc
+        if not 0 <= j < left.shape[1]:
+            continue
+        dr = math.floor(math.sqrt(max(0.0, radius * radius - dc * dc)) + 1e-9)
+        left[max(0, lane.top - dr):lane.bottom + dr + 1, j] = False
 
 
 class Connector:
