@@ -142,6 +142,27 @@ def test_a_failed_run_is_a_row_and_the_campaign_goes_on(tmp_path):
     assert rows["plan_0"]["status"] == "ok" and rows["plan_0"]["stage_space"] != ""  # the header has the stages
 
 
+def test_the_planners_warnings_go_into_the_row_not_onto_stderr(tmp_path, monkeypatch, capsys):
+    import warnings
+
+    import antpath.coverage
+    from antpath.errors import AntpathWarning
+
+    real = antpath.coverage.cover
+
+    def warning_cover(grid, **options):
+        warnings.warn("the robot cannot enter\n1 area", AntpathWarning, stacklevel=2)
+        warnings.warn("the robot cannot enter\n1 area", AntpathWarning, stacklevel=2)  # said once in the row
+        return real(grid, **options)
+
+    monkeypatch.setattr(antpath.coverage, "cover", warning_cover)
+    plan = generate_maps(1, 0, tmp_path / "maps", size_m=(5.0, 4.0), rooms=(1, 2))[0]
+    specs = cover_specs([CoverMap(str(plan), "plan_0")], radii_m=[0.3], orders=["nn2opt"], seeds=[0])
+    run_cover_campaign(specs, tmp_path / "o" / "runs.csv", progress=False)
+    assert [r["warnings"] for r in read_rows(tmp_path / "o" / "runs.csv")] == ["the robot cannot enter 1 area"]
+    assert "warning" not in capsys.readouterr().err
+
+
 def test_dask_rows_equal_local_rows(tmp_path, dask_client):
     maps = [CoverMap(str(p), p.stem) for p in generate_maps(2, 0, tmp_path / "maps", size_m=(5.0, 4.0), rooms=(1, 2))]
     specs = cover_specs(maps, radii_m=[0.3], orders=["aco", "nn2opt"], seeds=[0])

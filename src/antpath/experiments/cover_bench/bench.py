@@ -120,7 +120,8 @@ def cover_bench(paths: Sequence[str | os.PathLike] = (), out: str | os.PathLike 
             announce(f"generating {generate} floor plan{'s' if generate != 1 else ''} in {folder / MAPS_FOLDER}",
                      progress)
             made = generate_maps(generate, seed, folder / MAPS_FOLDER, size_m=size_m, rooms=plan_rooms)
-            maps += collect_maps(made, room_labels=["auto"] if room_labels else None)
+            known = {m.path for m in maps}  # a generated plan also given as a MAP runs once
+            maps += [m for m in collect_maps(made, room_labels=["auto"] if room_labels else None) if m.path not in known]
         specs = cover_specs(maps, radii_m=radii_m, orders=orders, seeds=range(seeds), yardstick=yardstick,
                             per_room=room_labels is not None, min_room_m2=min_room_m2)
         summary = run_cover_campaign(specs, folder / CSV_NAME, jobs=jobs, scheduler=scheduler, resume=resume,

@@ -134,18 +134,48 @@ def room_table(rows: Rows) -> str:
         return ""
     labelled = {r["map_label"] for r in rooms}
     whole = _groups([r for r in _ok(_map_rows(rows)) if r["map_label"] in labelled])
-    lines = ["| ordering | radius m | rooms | robot fits | coverage % mean over rooms | coverage % area-weighted "
-             "| coverage % whole-map runs | length ratio mean | length ratio weighted | execution min mean "
-             "| plan s mean |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| ordering | radius m | rooms | robot fits | coverage % mean over rooms | area-weighted | whole-map runs "
+             "| free-floor coverage % mean | area-weighted | whole-map runs | length ratio mean | area-weighted "
+             "| execution min mean | plan s mean |", "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    pct = lambda x: _f(100 * x, "{:.1f}")  # noqa: E731
     for (method, radius), runs in _groups(rooms).items():
         mean, weighted = summarize_rooms(runs)
-        maps = floats(whole.get((method, radius), []), "coverage")
+        maps = whole.get((method, radius), [])
+        on_maps = {c: np.mean(floats(maps, c)) if maps else math.nan for c in ("coverage", "coverage_free")}
         fits = sum(r["status"] == "ok" for r in runs)
         lines.append(
-            f"| {method} | {float(radius):g} | {len(runs)} | {fits} | {_f(100 * mean['coverage'], '{:.1f}')} "
-            f"| {_f(100 * weighted['coverage'], '{:.1f}')} | {_f(100 * np.mean(maps) if maps else math.nan, '{:.1f}')} "
-            f"| {_f(mean['length_ratio'])} | {_f(weighted['length_ratio'])} | {_f(mean['execution_s'] / 60, '{:.1f}')} "
-            f"| {_f(mean['seconds'])} |")
+            f"| {method} | {float(radius):g} | {len(runs)} | {fits} | {pct(mean['coverage'])} | {pct(weighted['coverage'])} "
+            f"| {pct(on_maps['coverage'])} | {pct(mean['coverage_free'])} | {pct(weighted['coverage_free'])} "
+            f"| {pct(on_maps['coverage_free'])} | {_f(mean['length_ratio'])} | {_f(weighted['length_ratio'])} "
+            f"| {_f(mean['execution_s'] / 60, '{:.1f}')} | {_f(mean['seconds'])} |")
+    return "\n".join(lines)
+
+
+def warnings_section(rows: Rows, n: int = 2 * WORST) -> str:
+    """How many runs the planner warned about, and the first ``n`` of them ("" when none).
+
+    >>> rows = [{"map_label": "m", "room": "", "method": "aco", "radius_m": "0.3", "warnings": "a | b"},
+    ...         {"map_label": "m", "room": "2", "method": "aco", "radius_m": "0.3", "warnings": ""}]
+    >>> print(warnings_section(rows))
+    1 of 2 runs carry warnings (column `warnings` of runs.csv):
+    <BLANKLINE>
+    | map | room | ordering | radius m | warnings |
+    |---|---|---|---|---|
+    | m | - | aco | 0.3 | a; b |
+
+    Raises
+    ------
+    KeyError
+        When a row with warnings lacks the run's naming columns.
+    """
+    said = [r for r in rows if r.get("warnings", "")]
+    if not said:
+        return ""
+    lines = [f"{len(said)} of {len(rows)} runs carry warnings (column `warnings` of runs.csv)"
+             + (f"; the first {n}:" if len(said) > n else ":"), "",
+             "| map | room | ordering | radius m | warnings |", "|---|---|---|---|---|"]
+    lines += [f"| {r['map_label']} | {r.get('room', '') or '-'} | {r['method']} | {r['radius_m']} "
+              f"| {r['warnings'].replace(' | ', '; ')} |" for r in said[:n]]
     return "\n".join(lines)
 
 
@@ -289,11 +319,16 @@ def format_report(rows: Rows, command: str | None = None, figure: str | None = N
         parts += ["## Per-room evaluation", "",
                   "Each room of the labels planned alone (the room is the map, outside it is obstacle, the dock "
                   "nearest its centre; docs/coverage.md). Mean over rooms: every room counts once; area-weighted: "
-                  "each by its floor area. A room the robot does not fit in scores coverage 0.", "", rooms, ""]
+                  "each by its floor area; whole-map runs: the mean of the whole-map runs on the same maps. Coverage "
+                  "is of the sweepable floor, free-floor coverage of all the room's free floor (what the robot cannot "
+                  "reach lowers it). A room the robot does not fit in scores 0.", "", rooms, ""]
     parts += ["## Worst runs", "", "Lowest coverage first; each line's command plans it again.", "", worst_table(rows), ""]
     failed = failed_table(rows)
     if failed:
         parts += ["## Runs that could not be planned", "", failed, ""]
+    said = warnings_section(rows)
+    if said:
+        parts += ["## Warnings", "", said, ""]
     parts += ["## Per map", "", "Medians over seeds.", "", per_map_table(rows), "",
               "<!-- antpath bench: cover campaign report (antpath cover-bench) -->", ""]
     return "\n".join(parts)

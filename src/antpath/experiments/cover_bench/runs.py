@@ -11,7 +11,9 @@ again as JSON.
 
 A map the robot cannot be planned on at a radius (no admissible cell, or a dock it cannot
 leave) is a row too, with ``status`` naming the failure and ``error`` its message, so one
-map does not stop a campaign over a hundred.
+map does not stop a campaign over a hundred. What the planner warns about (floor the robot
+cannot enter, ...) goes into the row's ``warnings`` column, each message once, not onto a
+worker's stderr.
 
 Examples
 --------
@@ -27,11 +29,19 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 from ...coverage.per_room import cover_metrics, read_room_labels, room_areas, score_room
-from ...errors import InstanceTooLarge, InvalidParameter, MapTooLarge, NothingAdmissible, StartNotReachable
+from ...errors import (
+    AntpathWarning,
+    InstanceTooLarge,
+    InvalidParameter,
+    MapTooLarge,
+    NothingAdmissible,
+    StartNotReachable,
+)
 from ...grid import GridMap
 from ..campaign import TIMING_COLUMNS, RunSpec
 from .maps import CoverMap
@@ -45,7 +55,7 @@ METRIC_COLUMNS = ("coverage", "coverage_free", "overlap", "length_m", "length_ra
                   "transit_m", "order_cost", "yardstick_cost", "seconds", "compile_seconds")
 LEADING_COLUMNS = ("key", "map_label", "room", "method", "radius_m", "seed", "status", *METRIC_COLUMNS)
 TRAILING_COLUMNS = ("area_m2", "sweepable_m2", "tool_width_m", "dock", "size", "resolution", "map", "labels",
-                    "stage_seconds", "counts", "error")
+                    "stage_seconds", "counts", "error", "warnings")
 #: what differs between equal runs (the machine's time), and what names a run's files
 COVER_TIMING = (*TIMING_COLUMNS, "stage_seconds")
 PATH_COLUMNS = ("key", "map", "labels")
@@ -177,19 +187,28 @@ def cover_row(spec: RunSpec) -> dict[str, Any]:
                            "method": spec.algorithm, "radius_m": p["radius_m"], "seed": spec.seed,
                            "size": f"{grid.height}x{grid.width}", "resolution": grid.resolution, "map": spec.map,
                            "labels": p.get("labels", "")}
-    try:
-        if room != "":
-            scored = score_room(grid, _labels(p["labels"], grid, spec.map), room, **options)
-            status = scored.pop("status")
-        else:
-            scored = cover_metrics(cover(grid, **options))
-            scored["area_m2"] = float((~grid.blocked).sum() * grid.resolution ** 2)
-            status = "ok"
-    except PER_MAP_FAILURES as exc:
-        return ordered({**row, "status": type(exc).__name__, "error": " ".join(str(exc).split())})
+    # the planner's warnings go into the row: a worker's stderr is no place for them
+    with warnings.catch_warnings(record=True) as said:
+        warnings.simplefilter("always", AntpathWarning)
+        try:
+            if room != "":
+                scored = score_room(grid, _labels(p["labels"], grid, spec.map), room, **options)
+                status = scored.pop("status")
+            else:
+                scored = cover_metrics(cover(grid, **options))
+                scored["area_m2"] = float((~grid.blocked).sum() * grid.resolution ** 2)
+                status = "ok"
+        except PER_MAP_FAILURES as exc:
+            return ordered({**row, "status": type(exc).__name__, "error": _one_line(exc), "warnings": ""})
     row.update(_flat(scored))
-    row.update(status=status, error="")  # every row has the error column, so any may come first
+    # every row has the error and warnings columns, so any row may be the first
+    row.update(status=status, error="", warnings=" | ".join(dict.fromkeys(
+        _one_line(w.message) for w in said if issubclass(w.category, AntpathWarning))))
     return ordered(row)
+
+
+def _one_line(text: object) -> str:
+    return " ".join(str(text).split())
 
 
 def ordered(row: Mapping[str, Any]) -> dict[str, Any]:
