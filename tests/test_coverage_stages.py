@@ -185,3 +185,22 @@ def test_stage_seconds_name_the_new_stages():
         assert stage in r.stage_seconds and r.stage_seconds[stage] >= 0
     assert r.counts["wall_passes"] == 3 and r.counts["cells"] >= 1
     assert math.isfinite(r.seconds)
+
+
+def test_transit_distances_are_the_same_on_one_thread_and_on_every_thread():
+    import numba
+
+    from antpath.coverage.transit import MaskGraph
+
+    rng = np.random.default_rng(5)
+    g = MaskGraph(rng.random((60, 80)) > 0.2)
+    src, dst = g.cells[rng.choice(g.n_nodes, 20, replace=False)], g.cells[rng.choice(g.n_nodes, 30, replace=False)]
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        one = g.distances(src, dst)
+    finally:
+        numba.set_num_threads(threads)
+    every = g.distances(src, dst)
+    assert np.array_equal(np.where(np.isinf(one), -1, one), np.where(np.isinf(every), -1, every))
+    assert np.isfinite(one).any()

@@ -30,8 +30,9 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
-from numba import njit
+from numba import njit, prange
 from scipy.sparse import csr_matrix
 
 from ..errors import NoPath
@@ -207,6 +208,36 @@ def many_sources(nbr, length, sources, targets, out, dist, pred, settled, node, 
         reset(node, used, dist, pred, settled)
 
 
+@njit(cache=True, parallel=True)
+def many_sources_parallel(nbr, length, sources, targets, out, n_chunks):  # pragma: no cover - compiled
+    """:func:`many_sources` with the sources split in ``n_chunks`` searched on numba's threads.
+
+    Each chunk has its own search arrays; every source's distances are the same whatever the
+    chunking (the searches are independent), so the result does not depend on the threads.
+    """
+    n = nbr.shape[0]
+    is_target = np.zeros(n, np.bool_)
+    for j in range(targets.shape[0]):
+        is_target[targets[j]] = True
+    n_targets = int(is_target.sum())
+    m = sources.shape[0]
+    for t in prange(n_chunks):
+        dist = np.full(n, np.inf)
+        pred = np.full(n, -1, np.int64)
+        settled = np.zeros(n, np.bool_)
+        node = np.empty(8 * n + 8, np.int64)
+        nxt = np.empty(8 * n + 8, np.int64)
+        for i in range(t * m // n_chunks, (t + 1) * m // n_chunks):
+            used = bucket_dijkstra(nbr, length, sources[i], is_target, n_targets, dist, pred, settled, node, nxt)
+            for j in range(targets.shape[0]):
+                out[i, j] = dist[targets[j]]
+            reset(node, used, dist, pred, settled)
+
+
+#: sources from which a distance query runs on every thread (fewer: one thread, no set-up)
+PARALLEL_SOURCES = 8
+
+
 class MaskGraph:
     """The 8-connected, no-corner-cutting move graph of a mask's True cells.
 
@@ -267,7 +298,11 @@ class MaskGraph:
         ok_dst = np.flatnonzero(dst >= 0)
         if len(ok_src) and len(ok_dst):
             block = np.empty((len(ok_src), len(ok_dst)))
-            many_sources(self.nbr, MOVE_LENGTH, src[ok_src], dst[ok_dst], block, *self._work())
+            threads = numba.get_num_threads()
+            if threads > 1 and len(ok_src) >= PARALLEL_SOURCES:
+                many_sources_parallel(self.nbr, MOVE_LENGTH, src[ok_src], dst[ok_dst], block, threads)
+            else:
+                many_sources(self.nbr, MOVE_LENGTH, src[ok_src], dst[ok_dst], block, *self._work())
             out[np.ix_(ok_src, ok_dst)] = block
         return out
 
