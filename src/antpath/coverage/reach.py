@@ -45,8 +45,10 @@ from .space import FOUR, Space, cell_xy
 from .words import percent
 
 EIGHT = np.ones((3, 3), bool)
-#: a robot-sized area it cannot enter is worth a warning from this size (m^2; cells^2 without a resolution)
+#: a robot-sized area it cannot enter is worth a warning from this size (m^2) ...
 NOTABLE_M2 = 1.0
+#: ... or this many cells on a map without a resolution
+NOTABLE_CELLS = 20
 #: ... and this share of the free floor
 NOTABLE_SHARE = 0.005
 #: the opening's width is measured for this many of the largest regions
@@ -198,7 +200,8 @@ def reach_warning(space: Space, report: list[Unreachable]) -> str | None:
     free = float(space.free.sum()) * res**2
     sweepable = float(space.sweepable.sum()) * res**2
     robot = 2 * space.radius * res
-    big = [r for r in report if r.fits_robot and r.area_m2 >= max(NOTABLE_M2, NOTABLE_SHARE * free)]
+    least = NOTABLE_M2 if space.grid.resolution_declared else NOTABLE_CELLS
+    big = [r for r in report if r.fits_robot and r.area_m2 >= max(least, NOTABLE_SHARE * free)]
     if not report or (sweepable >= 0.5 * free and not big):
         return None
 
