@@ -171,11 +171,27 @@ def pull_path(path: np.ndarray, ranges, blocked: np.ndarray, sweepable: np.ndarr
     keep = np.zeros(len(pts), np.bool_)
     if not len(pts):
         return keep
+    # collinear interior vertices first (the same polyline, so the same cells): a straight lane
+    # of 80 cells is then one jump, not 80 candidates
+    ends = np.zeros(len(pts), np.bool_)
+    for lo, hi in ranges:
+        ends[lo] = ends[hi] = True
+    turn = np.ones(len(pts), np.bool_)
+    if len(pts) > 2:
+        d = np.diff(pts, axis=0)
+        turn[1:-1] = (d[1:] != d[:-1]).any(axis=1)
+    alive = np.flatnonzero(turn | ends)
+    sub = np.ascontiguousarray(pts[alive])
+    index = np.full(len(pts), -1, np.int64)
+    index[alive] = np.arange(len(alive))
     r2 = float(radius) ** 2
     count = np.zeros(blocked.shape, np.int32)
-    _count_all(pts, r2, count)
+    _count_all(sub, r2, count)
+    kept = np.zeros(len(sub), np.bool_)
     for lo, hi in ranges:
-        if hi > lo:
-            _pull(pts, int(lo), int(hi), blocked, reach, sweepable, count, r2, SPAN, keep)
-        keep[lo] = keep[hi] = True
+        a, b = int(index[lo]), int(index[hi])
+        if b > a:
+            _pull(sub, a, b, blocked, reach, sweepable, count, r2, SPAN, kept)
+        kept[a] = kept[b] = True
+    keep[alive[kept]] = True
     return keep
