@@ -174,6 +174,9 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--no-edges", action="store_true",
                    help="no wall passes: lanes alone, the strips beside walls left to the mop-up (a baseline)")
     p.add_argument("--edges", action="store_true", help=argparse.SUPPRESS)  # walls first is the default now
+    p.add_argument("--no-smooth", action="store_true",
+                   help="keep the 8-connected cell path (default: pulled straight by line of sight into "
+                        "any-angle segments that keep every cleaned cell)")
     p.add_argument("--order", default="aco", choices=ORDERS, help="ordering method (default aco)")
     p.add_argument("--seed", type=whole, metavar="S", help="random seed of the colony")
     p.add_argument("--lane-overlap-m", type=number, default=0.0, metavar="M",
@@ -220,7 +223,8 @@ def cover_options(args: argparse.Namespace) -> dict[str, Any]:
     options = dict(robot_radius_m=args.robot_radius_m, robot_radius=args.robot_radius, tool_width_m=args.tool_width_m,
                    keepout=args.keepout, rooms=args.rooms,
                    sweep_angle=args.sweep_angle if args.sweep_angle == "auto" else int(args.sweep_angle),
-                   edges=not args.no_edges, seed=args.seed, lane_overlap_m=args.lane_overlap_m,
+                   edges=not args.no_edges, smooth=not args.no_smooth, seed=args.seed,
+                   lane_overlap_m=args.lane_overlap_m,
                    speed_mps=args.speed_mps, turn_speed_radps=args.turn_speed_radps, yardstick=not args.no_yardstick,
                    max_room_m2=_or_default(args.max_room_m2, MAX_ROOM_M2),
                    yardstick_budget_s=_or_default(args.yardstick_budget_s, BUDGET_S))
