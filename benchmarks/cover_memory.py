@@ -20,7 +20,7 @@ import sys
 
 CHILD = """
 import json, resource, sys, time
-from antpath.coverage.generate import generate_floorplan
+from antpath.io.floorplan import generate_floorplan
 from antpath.coverage.planner import cover
 side = int(sys.argv[1])
 grid = generate_floorplan(1, width_m=side * 0.05, height_m=side * 0.05, resolution=0.05, rooms=(20, 40)).grid

@@ -49,9 +49,9 @@ from pathlib import Path
 import numpy as np
 
 import antpath
-from antpath.coverage.generate import generate_floorplan
 from antpath.coverage.planner import STAGES, cover, solve
 from antpath.coverage.validate import validate_cover_path
+from antpath.io.floorplan import generate_floorplan
 from antpath.viz.coverage import save_cover_figure
 
 FLOORPLANS = Path(__file__).resolve().parents[1].parent / "shared" / "benchmarks" / "floorplans"

@@ -26,12 +26,12 @@ import yaml
 import antpath
 from antpath.coverage import checks
 from antpath.coverage.planner import STAGES, cover
-from antpath.coverage.poses import pose_kinds, save_poses, selected, thin_indices
 from antpath.coverage.reach import reach_warning, unreachable_report
 from antpath.coverage.space import configuration_space
 from antpath.coverage.words import count, percent
 from antpath.errors import AntpathWarning, InvalidParameter, KeepoutMismatch, MapTooLarge
 from antpath.grid import GridMap
+from antpath.io.poses import pose_kinds, save_poses, selected, thin_indices
 from antpath.io.ros import save_ros
 from conftest import assert_one_line_error, run
 

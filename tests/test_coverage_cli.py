@@ -82,7 +82,7 @@ def test_never_overwrites_the_map(main, house_yaml, capsys):
 
 
 def test_poses_written(main, house_yaml, tmp_path, capsys):
-    pytest.importorskip("antpath.coverage.poses", reason="the pose writer is not in this checkout yet")
+    pytest.importorskip("antpath.io.poses", reason="the pose writer is not in this checkout yet")
     out = tmp_path / "path.csv"
     assert main(["cover", str(house_yaml), "--order", "nn2opt", "--no-yardstick", "--poses", str(out)]) == 0
     assert out.read_text().splitlines()[0] == "x,y,yaw,kind"  # the command labels each pose (issue 16)

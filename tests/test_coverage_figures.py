@@ -11,10 +11,10 @@ import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 from scipy import ndimage  # noqa: E402
 
-from antpath.coverage.generate import generate_floorplan  # noqa: E402
 from antpath.coverage.result import CoverResult, Segment  # noqa: E402
 from antpath.errors import InvalidParameter, OutputExists, UnsupportedOutput  # noqa: E402
 from antpath.io import save_map  # noqa: E402
+from antpath.io.floorplan import generate_floorplan  # noqa: E402
 from antpath.viz.coverage import first_cleaned, save_cover_animation, save_cover_figure  # noqa: E402
 
 RADIUS_M = 0.3

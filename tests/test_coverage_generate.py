@@ -12,8 +12,8 @@ from scipy import ndimage
 
 import antpath
 from antpath.cli.generate import add_parser, parse_rooms
-from antpath.coverage.generate import generate_floorplan, save_floorplan
 from antpath.errors import AntpathError, InvalidParameter, OutputExists, UnsupportedOutput
+from antpath.io.floorplan import generate_floorplan, save_floorplan
 
 SMALL = dict(width_m=9.0, height_m=7.0, rooms=(3, 5))
 SEEDS = range(8)

@@ -155,7 +155,7 @@ def test_aws_small_house(benchmarks_dir, check_cover):
 
 @pytest.mark.parametrize("seed", [1, 2])
 def test_generated_floor_plans(seed, check_cover):
-    generate = pytest.importorskip("antpath.coverage.generate", reason="the floor-plan generator is not here yet")
+    generate = pytest.importorskip("antpath.io.floorplan", reason="the floor-plan generator is not here yet")
     plan = generate.generate_floorplan(seed, width_m=7.0, height_m=5.0, rooms=(2, 3), keepout=True)
     for radius in (0.15, 0.3):
         r = check_cover(cover(plan.grid, robot_radius_m=radius, keepout=plan.keepout, order="nn2opt", yardstick=False))

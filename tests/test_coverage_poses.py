@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 import yaml
 
-from antpath.coverage.generate import generate_floorplan, save_floorplan
-from antpath.coverage.poses import poses, save_poses, thin_collinear
 from antpath.coverage.result import CoverResult, Segment
 from antpath.errors import InvalidParameter, OutputExists, UnsupportedOutput
+from antpath.io.floorplan import generate_floorplan, save_floorplan
+from antpath.io.poses import poses, save_poses, thin_collinear
 
 # a 3 x 4 map, 0.5 m per cell, lower-left corner at (10, -2): row 2 is the bottom row
 PATH = [[2, 0], [2, 1], [1, 1], [1, 1], [0, 2]]

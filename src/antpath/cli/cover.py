@@ -275,7 +275,7 @@ def check_outputs(args: argparse.Namespace) -> None:
     OutputWriteError
         A folder that does not exist or cannot be written.
     """
-    from ..coverage.poses import check_pose_target
+    from ..io.poses import check_pose_target
     from ..outputs import check_output, check_writable, same_file
 
     inputs = _inputs(args)
@@ -430,7 +430,7 @@ def write_outputs(args: argparse.Namespace, grid, result, payload: dict) -> None
 
         save_cover_animation(grid, result, args.animate, force=args.force)
     if args.poses:
-        from ..coverage.poses import save_poses
+        from ..io.poses import save_poses
 
         save_poses(result, args.poses, thin=args.thin, tolerance_m=args.thin_tolerance_m, labels=True,
                    force=args.force)

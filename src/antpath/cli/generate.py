@@ -1,7 +1,7 @@
 """``antpath generate floorplan``: write a seeded floor plan as a ROS map (YAML + PGM).
 
-A thin layer over :func:`antpath.coverage.generate.generate_floorplan` and
-:func:`~antpath.coverage.generate.save_floorplan`: parse, generate, write, say what was
+A thin layer over :func:`antpath.io.floorplan.generate_floorplan` and
+:func:`~antpath.io.floorplan.save_floorplan`: parse, generate, write, say what was
 written. Bad values raise :class:`~antpath.errors.AntpathError` subclasses, which the
 main turns into one line ``antpath: error: ...`` and exit 2.
 
@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from ..coverage.generate import generate_floorplan, save_floorplan
 from ..errors import InvalidParameter
+from ..io.floorplan import generate_floorplan, save_floorplan
 from .cover import number, whole
 from .numbers import ascii_int
 

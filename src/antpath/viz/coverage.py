@@ -361,7 +361,7 @@ def save_cover_figure(
         By default: map, coverage of sweepable and of free, length, execution time, and the
         robot radius, ordering and its cost against the yardstick when known.
     unknown : bool array, optional
-        Blocked cells to draw grey as unknown (a :class:`~antpath.coverage.generate.FloorPlan`
+        Blocked cells to draw grey as unknown (a :class:`~antpath.io.floorplan.FloorPlan`
         has one); by default the inside of obstacles (blocked cells with no free neighbour).
     force : bool
         Replace an existing file antpath did not write.

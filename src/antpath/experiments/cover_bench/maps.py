@@ -6,7 +6,7 @@
   folder without YAMLs means its images (``.png``, ``.pgm``, ``.bmp``), room labels
   (``*_rooms.*``) left out.
 - ``--generate N --seed S`` writes plans ``S, S+1, ..., S+N-1`` of
-  :func:`antpath.coverage.generate.generate_floorplan` into ``DIR/maps/plan_<seed>.yaml``
+  :func:`antpath.io.floorplan.generate_floorplan` into ``DIR/maps/plan_<seed>.yaml``
   (+ ``.pgm``), each with its designed rooms as ``plan_<seed>_rooms.png`` (one colour per
   room, black elsewhere): the same (N, S) gives the same bytes, and plan ``S + i`` of
   ``(N, S)`` is plan ``S + i`` of any other N.
@@ -264,7 +264,7 @@ def generate_maps(n: int, seed: int, folder: str | os.PathLike, *, size_m: tuple
     >>> [p.name for p in generate_maps(1, 0, tempfile.mkdtemp(), size_m=(6.0, 5.0), rooms=(1, 2))]
     ['plan_0.yaml']
     """
-    from ...coverage.generate import generate_floorplan, save_floorplan
+    from ...io.floorplan import generate_floorplan, save_floorplan
 
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise InvalidParameter(f"--generate must be a whole number >= 1, got {n!r}")

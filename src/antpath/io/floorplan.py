@@ -18,7 +18,7 @@ and :func:`save_floorplan` the same bytes.
 Examples
 --------
 >>> import numpy as np
->>> from antpath.coverage.generate import generate_floorplan
+>>> from antpath.io.floorplan import generate_floorplan
 >>> plan = generate_floorplan(3, width_m=8, height_m=6, rooms=(2, 3))
 >>> plan.grid.shape, plan.grid.resolution, plan.grid.origin
 ((120, 160), 0.05, (-4.0, -3.0))
@@ -459,7 +459,7 @@ def generate_floorplan(
 
     Examples
     --------
-    >>> from antpath.coverage.generate import generate_floorplan
+    >>> from antpath.io.floorplan import generate_floorplan
     >>> plan = generate_floorplan(0, keepout=True)
     >>> plan.grid.shape, plan.keepout.shape == plan.grid.shape, bool(plan.keepout.any())
     ((200, 280), True, True)
@@ -514,7 +514,7 @@ def floorplan_paths(path: str | os.PathLike, keepout: bool) -> list[Path]:
 
     Examples
     --------
-    >>> from antpath.coverage.generate import floorplan_paths
+    >>> from antpath.io.floorplan import floorplan_paths
     >>> [p.name for p in floorplan_paths("maps/house.yaml", keepout=True)]
     ['house.yaml', 'house.pgm', 'house_keepout.yaml', 'house_keepout.pgm']
     """
@@ -559,7 +559,7 @@ def save_floorplan(plan: FloorPlan, path: str | os.PathLike, *, force: bool = Fa
     Examples
     --------
     >>> import tempfile, pathlib, antpath
-    >>> from antpath.coverage.generate import generate_floorplan, save_floorplan
+    >>> from antpath.io.floorplan import generate_floorplan, save_floorplan
     >>> plan = generate_floorplan(1, width_m=6, height_m=5, rooms=(1, 2), keepout=True)
     >>> folder = pathlib.Path(tempfile.mkdtemp())
     >>> [p.name for p in save_floorplan(plan, folder / "flat.yaml")]

@@ -31,7 +31,7 @@ Examples
 --------
 >>> import numpy as np
 >>> from antpath.coverage.result import CoverResult, Segment
->>> from antpath.coverage.poses import poses
+>>> from antpath.io.poses import poses
 >>> r = CoverResult(path=np.array([[1, 0], [1, 1], [0, 1]]), segments=[Segment("lane", 0, 2)],
 ...                 coverage=1.0, coverage_free=1.0, overlap=1.0, length_m=0.2,
 ...                 resolution=0.1, origin=(-1.0, 2.0), free=np.ones((2, 2), dtype=bool))
@@ -50,9 +50,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..coverage.result import CoverResult
 from ..errors import InvalidParameter, OutputWriteError, UnsupportedOutput
 from ..outputs import check_output, check_writable, mark, write_text_atomic
-from .result import CoverResult
 
 #: the first line of a pose CSV (no comment line, so any CSV reader takes it; it is also its mark)
 CSV_HEADER = "x,y,yaw"
@@ -87,7 +87,7 @@ def thin_collinear(path: np.ndarray) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> from antpath.coverage.poses import thin_collinear
+    >>> from antpath.io.poses import thin_collinear
     >>> thin_collinear(np.array([[0, 0], [0, 1], [0, 2], [1, 2], [1, 2], [2, 2]])).tolist()
     [0, 2, 5]
     """
@@ -282,7 +282,7 @@ def poses(result: CoverResult, *, thin: bool = False, height: int | None = None,
     --------
     >>> import numpy as np
     >>> from antpath.coverage.result import CoverResult
-    >>> from antpath.coverage.poses import poses
+    >>> from antpath.io.poses import poses
     >>> r = CoverResult(path=np.array([[0, 0], [0, 1], [0, 2]]), segments=[], coverage=1.0,
     ...                 coverage_free=1.0, overlap=1.0, length_m=2.0)
     >>> poses(r, thin=True, height=1)
@@ -307,7 +307,7 @@ def path_message(pose_list: list[Pose], frame_id: str = "map") -> dict:
 
     Examples
     --------
-    >>> from antpath.coverage.poses import path_message
+    >>> from antpath.io.poses import path_message
     >>> msg = path_message([(1.0, 2.0, 0.0)])
     >>> msg["header"]["frame_id"], msg["poses"][0]["pose"]["orientation"]
     ('map', {'x': 0.0, 'y': 0.0, 'z': 0.0, 'w': 1.0})
@@ -420,7 +420,7 @@ def save_poses(
     --------
     >>> import json, tempfile, pathlib, numpy as np
     >>> from antpath.coverage.result import CoverResult
-    >>> from antpath.coverage.poses import save_poses
+    >>> from antpath.io.poses import save_poses
     >>> r = CoverResult(path=np.array([[0, 0], [0, 1]]), segments=[], coverage=1.0,
     ...                 coverage_free=1.0, overlap=1.0, length_m=1.0)
     >>> out = pathlib.Path(tempfile.mkdtemp()) / "plan.json"
