@@ -17,7 +17,7 @@ import argparse
 import shlex
 from typing import Any
 
-from ..errors import EXIT_FOUND, InvalidParameter
+from ..errors import EXIT_FOUND, GoalOccupied, InvalidParameter, StartOccupied
 from .colony_options import add_colony_arguments, colony_parameters
 
 DESCRIPTION = """\
@@ -138,10 +138,17 @@ def run_sweep(args: argparse.Namespace) -> int:
         raise InvalidParameter("give at least one --param NAME=V1,V2,... (e.g. --param beta=1,3,5,7)")
     base = colony_parameters(args)
     # the runner holds --out while the sweep's campaign runs (one campaign per folder)
-    done = sweep(args.maps, args.algorithms, axes, seeds=args.seeds, out=args.out, base=base,
-                 jobs=args.jobs, scheduler=args.scheduler, resume=args.resume, overwrite=args.overwrite,
-                 progress=False if args.no_progress else None, figures=not args.no_figures,
-                 command=command_line(args, base))
+    try:
+        done = sweep(args.maps, args.algorithms, axes, seeds=args.seeds, out=args.out, base=base,
+                     jobs=args.jobs, scheduler=args.scheduler, resume=args.resume, overwrite=args.overwrite,
+                     progress=False if args.no_progress else None, figures=not args.no_figures,
+                     command=command_line(args, base))
+    except (StartOccupied, GoalOccupied) as exc:
+        # plan()'s advice names plan's --start/--goal; a sweep plans corner to corner and has none
+        what = "start (top-left)" if isinstance(exc, StartOccupied) else "goal (bottom-right)"
+        raise type(exc)(f"{str(exc).split(';')[0]}; antpath sweep plans every map corner to corner, so its {what} "
+                        "corner must be free: leave this map out of --maps, or plan it with antpath plan "
+                        "--start/--goal") from None
     print("\n".join(sweep_table(done.summaries, done.axes)))
     kept = f", {done.campaign.skipped} kept from before" if done.campaign.skipped else ""
     print(f"\n{len(done.summaries)} cells, {done.campaign.ran} runs{kept}; wrote {done.report} "

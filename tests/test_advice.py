@@ -1,0 +1,14 @@
+"""Every error's advice fits the command that prints it (issue 16 item 2)."""
+
+from __future__ import annotations
+
+from conftest import assert_one_line_error, run
+
+
+def test_sweep_on_a_map_with_a_blocked_corner_does_not_advise_start(capsys, tmp_path):
+    corner = tmp_path / "corner.txt"
+    corner.write_text("1 0 0\n0 0 0\n0 0 0\n")
+    code, out, err = run(capsys, "sweep", "--maps", corner, "--param", "beta=1", "--seeds", "1",
+                         "--out", tmp_path / "o", "--no-progress")
+    line = assert_one_line_error(code, out, err, ["corner to corner", "--maps"])
+    assert "--start ROW,COL" not in line
