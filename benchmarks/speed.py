@@ -174,6 +174,8 @@ def main() -> None:
     parser.add_argument("--python", action="store_true", help="also time the per-ant Python loop")
     parser.add_argument("--no-compile", action="store_true", help="skip the compile-time line")
     args = parser.parse_args()
+    # the table is wall time: on a machine shared with other work it says so
+    print(f"{os.cpu_count()} cores; load average {os.getloadavg()[0]:.1f} at the start", flush=True)
     if not args.no_compile:
         cold, warm = compile_seconds()
         print(f"kernel compile: {cold:.2f} s cold (empty cache), {warm:.2f} s warm (cache load), once per process\n")
@@ -181,6 +183,7 @@ def main() -> None:
     if args.python:
         print()
         python_table(args.repeats)
+    print(f"\nload average {os.getloadavg()[0]:.1f} at the end")
 
 
 if __name__ == "__main__":

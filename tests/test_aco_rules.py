@@ -386,6 +386,12 @@ def test_memory_guard_counts_cells_and_walk_slots(monkeypatch):
         assert f"about {11_000_050 / 2**30:.1f} GiB" in message
     # a walk bound shrinks the walk buffers: 8.5 MB + 50 x 11 x 5 fits
     assert run_colony(grid, (0, 0), (0, 0), PRESETS["aco"], seed=0, max_steps=10).found
+    # every thread beyond the first keeps its own taboo stamps: 4 bytes per cell each
+    assert check_memory(10, 2, 3, walkers=3) == 10 * (850 + 2 * 4) + 2 * (3 + 1) * 5
+    monkeypatch.setattr(antpath.memory, "memory_budget", lambda: 8.55e6)  # room for one walker, not four
+    assert run_colony(grid, (0, 0), (0, 5), PRESETS["aco"], seed=0, max_steps=10, threads=1, ants=5).found
+    with pytest.raises(antpath.MapTooLarge, match="10000 cells x 862 bytes"):
+        run_colony(grid, (0, 0), (0, 5), PRESETS["aco"], seed=0, max_steps=10, threads=4, ants=5)
 
 
 @pytest.mark.parametrize("preset", ["aco", "tiaco", "mmas"])

@@ -34,7 +34,12 @@ def assert_same_run(a, b) -> None:
 
 @pytest.fixture
 def parallel_calls(monkeypatch):
-    """Counts the calls of the threaded walk kernel (so a test knows the threads really ran)."""
+    """Counts the calls of the threaded walk kernel (so a test knows the threads really ran).
+
+    The threshold of walking per iteration below which threads are not worth starting is
+    lifted: every iteration of these small runs walks on threads.
+    """
+    monkeypatch.setattr(colony, "PARALLEL_MIN_CELLS", 0)
     calls = []
     threaded = kernel.construct_walks_parallel
 
@@ -72,6 +77,22 @@ def test_threads_agree_where_ants_deadlock_backtrack_or_run_too_long(threads, pa
         assert_same_run(antpath.plan(grid, start, goal, algorithm="tiaco", seed=3, threads=threads, **SMALL, **extra),
                         one)
     assert len(parallel_calls) == 3 * SMALL["iterations"]
+
+
+def test_threads_start_only_once_an_iteration_walks_enough(monkeypatch):
+    calls = []
+    threaded = kernel.construct_walks_parallel
+    monkeypatch.setattr(kernel, "construct_walks_parallel", lambda *args: calls.append(1) or threaded(*args))
+    grid = antpath.load_map("demo30")
+    one = antpath.plan(grid, algorithm="aco", seed=4, threads=1, **SMALL)
+    assert_same_run(antpath.plan(grid, algorithm="aco", seed=4, threads=2, **SMALL), one)
+    assert not calls, "12 ants x ~40 cells an iteration: not worth the threads"
+    cells = [s + SMALL["ants"] for s in one.history["steps"]]  # each iteration's walks, in cells (no retreats)
+    threshold = sorted(cells)[len(cells) // 2]
+    monkeypatch.setattr(colony, "PARALLEL_MIN_CELLS", threshold)
+    assert_same_run(antpath.plan(grid, algorithm="aco", seed=4, threads=2, **SMALL), one)
+    # threads after each iteration that walked enough (never for the first: nothing walked before it)
+    assert len(calls) == sum(1 for c in cells[:-1] if c >= threshold) > 0
 
 
 def test_the_run_sets_numba_threads_and_restores_them():

@@ -68,6 +68,9 @@ BYTES_PER_CELL = 850
 BYTES_PER_WALKER_CELL = 4
 #: bytes per walk slot: cell (int32) and move (int8), for every ant
 BYTES_PER_WALK_SLOT = 5
+#: an iteration walks its ants on threads only after one that entered this many cells:
+#: about 1 ms of walking, against 20-50 us to start and join the threads each iteration
+PARALLEL_MIN_CELLS = 20_000
 
 
 def ensure_compiled(parallel: bool = False) -> float:
@@ -280,8 +283,7 @@ class _Colony(NamedTuple):
     seed_word: np.uint64
     schedule: Any
     deposit_rule: Any
-    walkers: int
-    construct: Callable[..., tuple[int, int, int, int, int]]  # the walk kernel: one ant at a time, or threads
+    walkers: int  # ants walked at once when an iteration is long enough (PARALLEL_MIN_CELLS)
 
 
 class _Record:
@@ -295,6 +297,7 @@ class _Record:
         self.best_length = math.inf
         self.first_best: int | None = None
         self.stagnant = 0  # iterations since the best so far last improved
+        self.last_cells = 0  # cells the last iteration's walks entered (the threads' threshold)
 
 
 def _setup(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: int, rule: dict,
@@ -325,24 +328,37 @@ def _setup(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: i
                                 float(tau0 if config.local_xi > 0 else 0.0), int(max_steps))
     ants = config.ants
     # np.empty: the kernel writes a walk before anything reads it, and pages no walk
-    # reaches are never touched (a long bound costs address space, not memory)
+    # reaches are never touched (a long bound costs address space, not memory); step-major
+    # (a transposed view), so the ants' first steps share pages and the memory a run touches
+    # is ants x its longest walk, not a (huge) page per ant
     out = kernel.WalkBuffers(
-        np.empty((ants, max_steps + 1), dtype=np.int32), np.empty((ants, max_steps + 1), dtype=np.int8),
+        np.empty((max_steps + 1, ants), dtype=np.int32).T, np.empty((max_steps + 1, ants), dtype=np.int8).T,
         np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64),
         np.zeros(ants, dtype=np.int8), np.zeros(ants, dtype=np.int64), np.zeros((n_walkers, n_cells), dtype=np.int32),
         np.empty(ants), np.empty(ants, dtype=np.int64),
     )
     schedule, deposit_rule = _rules(config)
-    construct = kernel.construct_walks_parallel if n_walkers > 1 else kernel.construct_walks
     return _Colony(grid, config, grid.index(start), g, walk_map, walk_rule, tau, out, seed_state(seed)[0],
-                   schedule, deposit_rule, n_walkers, construct)
+                   schedule, deposit_rule, n_walkers)
+
+
+def _walk_kernel(colony: _Colony, last_cells: int) -> Callable[..., tuple[int, int, int, int, int]]:
+    """Threads for this iteration's walks only if the last one walked enough to pay for them.
+
+    Both kernels give the same walks, so the choice changes the time, never the result.
+    """
+    if colony.walkers > 1 and last_cells >= PARALLEL_MIN_CELLS:
+        return kernel.construct_walks_parallel
+    return kernel.construct_walks
 
 
 def _iterate(colony: _Colony, n: int, record: _Record, on_iteration: Callable[[IterationView], None] | None) -> None:
     """Iteration ``n``: construct, evaporate and deposit, record."""
     tau, out, config = colony.tau, colony.out, colony.config
-    n_arrived, deadlocked, cells, retreats, k = colony.construct(
+    construct = _walk_kernel(colony, record.last_cells)
+    n_arrived, deadlocked, cells, retreats, k = construct(
         colony.walk_map, tau.lazy(), colony.walk_rule, colony.start, colony.goal, config.ants, colony.seed_word, n, out)
+    record.last_cells = cells
     arrived = out.arrived[:n_arrived]
     lengths = out.metric  # inf where the ant did not arrive
     iteration_best = float(lengths[k]) if k >= 0 else math.inf

@@ -114,17 +114,6 @@ def ant_stamp(iteration, n_ants, ant):
 
 # -- lazy pheromone ---------------------------------------------------------------------
 @njit(cache=True, inline="always")
-def settled(t, settles, m):
-    """One edge after settle ``m``: clip(keep * t, floor, ceiling)."""
-    t = settles[m, KEEP] * t
-    if t < settles[m, FLOOR]:
-        t = settles[m, FLOOR]
-    elif t > settles[m, CEILING]:
-        t = settles[m, CEILING]
-    return t
-
-
-@njit(cache=True, inline="always")
 def catch_up(tau, epoch, settles, now, cell):
     """Apply to ``cell``'s edges the settles it missed, so its pheromone is current."""
     if epoch[cell] == UNTOUCHED:
@@ -133,23 +122,40 @@ def catch_up(tau, epoch, settles, now, cell):
             tau[cell, d] = pristine
     else:
         for m in range(epoch[cell] + 1, now + 1):
+            # read once per settle (the compiler cannot tell tau's writes from these): twice as fast
+            keep = settles[m, KEEP]
+            floor = settles[m, FLOOR]
+            ceiling = settles[m, CEILING]
             for d in range(8):
-                tau[cell, d] = settled(tau[cell, d], settles, m)
+                t = keep * tau[cell, d]
+                if t < floor:
+                    t = floor
+                elif t > ceiling:
+                    t = ceiling
+                tau[cell, d] = t
     epoch[cell] = now
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def current_row(tau, epoch, settles, now, cell, row):
-    """``cell``'s current pheromone into ``row``, writing nothing shared (catch_up's twin)."""
+    """``cell``'s current pheromone into ``row``, writing nothing shared: catch_up's twin, the same numbers."""
     if epoch[cell] == UNTOUCHED:
         for d in range(8):
             row[d] = settles[now, PRISTINE]
         return
     for d in range(8):
-        t = tau[cell, d]
-        for m in range(epoch[cell] + 1, now + 1):
-            t = settled(t, settles, m)
-        row[d] = t
+        row[d] = tau[cell, d]
+    for m in range(epoch[cell] + 1, now + 1):
+        keep = settles[m, KEEP]
+        floor = settles[m, FLOOR]
+        ceiling = settles[m, CEILING]
+        for d in range(8):
+            t = keep * row[d]
+            if t < floor:
+                t = floor
+            elif t > ceiling:
+                t = ceiling
+            row[d] = t
 
 
 @njit(cache=True)
@@ -279,7 +285,7 @@ class WalkBuffers(NamedTuple):
     arrived: np.ndarray  # (ants,) int64: the arrived ants, in ant order, first ``n_arrived``
 
 
-# The walks: one walk_ant call per ant.
+# The walks: walk_ants walks a range of ants, one after another.
 #
 # Transition: with probability q0 the move of largest weight tau**alpha * eta**beta (ACS's
 # pseudo-random-proportional rule), else a move drawn with probability proportional to its
@@ -298,14 +304,15 @@ class WalkBuffers(NamedTuple):
 def construct_walks(walk_map, pheromone, rule, start, goal, n_ants, seed_word, iteration, out):
     """Walk ``n_ants`` ants one after another (the rules above); returns :func:`summarise`'s counts.
 
-    The walks fill the heuristic and catch the pheromone up in place as they go.
+    The walks fill the heuristic and catch the pheromone up in place as they go, after one
+    pass over the last iteration's cells (where these ants mostly walk: a tight loop is
+    cheaper than catching up inside the walks).
     """
+    refresh(walk_map, pheromone, out, n_ants)
     scratch = np.empty((3, 8))  # once per call, reused by every step
     rng_state = np.empty(1, dtype=np.uint64)
-    for k in range(n_ants):
-        rng_state[0] = ant_stream(seed_word, iteration, k)
-        walk_ant(k, ant_stamp(iteration, n_ants, k), rng_state, walk_map, pheromone, rule, start, goal, out,
-                 out.visited[0], scratch, True)
+    walk_ants(0, n_ants, seed_word, iteration, n_ants, rng_state, walk_map, pheromone, rule, start, goal, out,
+              out.visited[0], scratch, True)
     return summarise(out, n_ants)
 
 
@@ -332,10 +339,8 @@ def construct_walks_parallel(walk_map, pheromone, rule, start, goal, n_ants, see
         chunk_out = WalkBuffers(cells, taken, length, n_straight, n_diagonal, status, retreats, visited, metric, arrived)
         scratch = np.empty((3, 8))
         rng_state = np.empty(1, dtype=np.uint64)
-        for k in range(c * n_ants // chunks, (c + 1) * n_ants // chunks):
-            rng_state[0] = ant_stream(seed_word, iteration, k)
-            walk_ant(k, ant_stamp(iteration, n_ants, k), rng_state, chunk_map, chunk_tau, chunk_rule, start, goal,
-                     chunk_out, visited[c], scratch, False)
+        walk_ants(c * n_ants // chunks, (c + 1) * n_ants // chunks, seed_word, iteration, n_ants, rng_state,
+                  chunk_map, chunk_tau, chunk_rule, start, goal, chunk_out, visited[c], scratch, False)
     return summarise(out, n_ants)
 
 
@@ -384,126 +389,122 @@ def summarise(out, n_ants):
 
 
 @njit(cache=True)
-def walk_ant(k, stamp, rng_state, walk_map, pheromone, rule, start, goal, out, visited, scratch, exclusive):
-    """Ant ``k``'s walk into row ``k`` of ``out``, avoiding the cells it stamped (its taboo list).
+def walk_ants(lo, hi, seed_word, iteration, n_ants, rng_state, walk_map, pheromone, rule, start, goal, out, visited,
+              scratch, exclusive):
+    """Ants ``lo..hi - 1``: ant ``k``'s walk into row ``k`` of ``out``, avoiding the cells it stamped (its taboo list).
 
-    ``exclusive``: no other walk runs meanwhile, so stale pheromone and missing heuristic
-    rows are written in place; else they are computed into ``scratch`` (same values).
+    One call walks many ants: unpacking the records costs a call ~300 ns. ``exclusive``:
+    no other walk runs meanwhile, so stale pheromone and missing heuristic rows are
+    written in place; else they are computed into ``scratch`` (same values).
     """
     moves, eta_beta, ready, heuristic = walk_map
     tau, epoch, settles, now = pheromone
     alpha, q0, backtrack, local_xi, local_tau0, max_steps = rule
     path_cells, path_moves = out.cells, out.moves
-    weight, tau_row, eta_row = scratch[0], scratch[1], scratch[2]
-    cell = start
-    visited[cell] = stamp
-    path_cells[k, 0] = cell
-    length = 1
-    back = 0
-    state = DEADLOCKED
-    while True:
-        if cell == goal:
-            state = ARRIVED
-            break
-        if length > max_steps:
-            state = TOO_LONG
-            break
-        tau_current, eta_ready = prepare_cell(walk_map, pheromone, cell, exclusive, tau_row, eta_row)
-        total = 0.0
-        n_allowed = 0
-        best_w = -1.0
-        best_d = -1
-        for d in range(8):
-            j = moves[cell, d]
-            if j >= 0 and visited[j] != stamp:
-                t = tau[cell, d] if tau_current else tau_row[d]
-                e = eta_beta[cell, d] if eta_ready else eta_row[d]
-                if alpha == 1.0:
-                    w = t * e
-                else:
-                    w = t**alpha * e
-                weight[d] = w
-                total += w
-                n_allowed += 1
-                if w > best_w:
-                    best_w = w
-                    best_d = d
-            else:
-                weight[d] = -1.0  # not allowed
-        if n_allowed == 0:
-            if backtrack and length > 1:
-                length -= 1
-                cell = path_cells[k, length - 1]
-                back += 1
-                continue
-            break  # deadlocked: no unvisited free neighbour
-        chosen = choose_move(weight, total, n_allowed, best_d, q0, rng_state)
-        if local_xi > 0.0:  # exclusive walks only: the row is current
-            tau[cell, chosen] = (1.0 - local_xi) * tau[cell, chosen] + local_xi * local_tau0
-        path_moves[k, length - 1] = chosen
-        cell = moves[cell, chosen]
+    weight, tau_scratch, eta_scratch = scratch[0], scratch[1], scratch[2]
+    for k in range(lo, hi):
+        rng_state[0] = ant_stream(seed_word, iteration, k)
+        stamp = ant_stamp(iteration, n_ants, k)
+        cell = start
         visited[cell] = stamp
-        path_cells[k, length] = cell
-        length += 1
-    diagonal = 0  # odd moves are diagonal; counted once the walk is final
-    for step in range(length - 1):
-        diagonal += path_moves[k, step] & 1
-    out.length[k], out.n_straight[k], out.n_diagonal[k] = length, length - 1 - diagonal, diagonal
-    out.status[k], out.retreats[k] = state, back
+        path_cells[k, 0] = cell
+        length, back, state = 1, 0, DEADLOCKED
+        while True:
+            if cell == goal:
+                state = ARRIVED
+                break
+            if length > max_steps:
+                state = TOO_LONG
+                break
+            tau_in_place = eta_in_place = True  # the common step: both rows current, read in place
+            if epoch[cell] != now or ready[cell] == 0:
+                tau_in_place, eta_in_place = prepare_cell(walk_map, pheromone, cell, exclusive, tau_scratch, eta_scratch)
+            total, n_allowed, best_w, best_d = 0.0, 0, -1.0, -1
+            for d in range(8):
+                j = moves[cell, d]
+                if j >= 0 and visited[j] != stamp:
+                    t = tau[cell, d] if tau_in_place else tau_scratch[d]
+                    e = eta_beta[cell, d] if eta_in_place else eta_scratch[d]
+                    w = t * e if alpha == 1.0 else t**alpha * e
+                    weight[d] = w
+                    total += w
+                    n_allowed += 1
+                    if w > best_w:
+                        best_w, best_d = w, d
+                else:
+                    weight[d] = -1.0  # not allowed
+            if n_allowed == 0:
+                if backtrack and length > 1:
+                    length -= 1
+                    cell = path_cells[k, length - 1]
+                    back += 1
+                    continue
+                break  # deadlocked: no unvisited free neighbour
+            # the choice, written out here (a call costs the hot loop a tenth): best move with probability
+            # q0, else formula 1's draw, else (every weight underflowed to 0) uniform over the allowed
+            chosen = -1
+            if q0 > 0.0 and next_uniform(rng_state) < q0:
+                chosen = best_d
+            elif total > 0.0:
+                r, acc = next_uniform(rng_state) * total, 0.0
+                for d in range(8):
+                    if weight[d] >= 0.0:
+                        acc += weight[d]
+                        chosen = d
+                        if r < acc:
+                            break
+            else:
+                pick = int(next_uniform(rng_state) * n_allowed)
+                for d in range(8):
+                    if weight[d] >= 0.0:
+                        chosen = d
+                        if pick == 0:
+                            break
+                        pick -= 1
+            if local_xi > 0.0:  # exclusive walks only: the row is current, in place
+                tau[cell, chosen] = (1.0 - local_xi) * tau[cell, chosen] + local_xi * local_tau0
+            path_moves[k, length - 1] = chosen
+            cell = moves[cell, chosen]
+            visited[cell] = stamp
+            path_cells[k, length] = cell
+            length += 1
+        finish_walk(out, k, length, state, back)
 
 
-@njit(cache=True, inline="always")
-def prepare_cell(walk_map, pheromone, cell, exclusive, tau_row, eta_row):
+@njit(cache=True)
+def prepare_cell(walk_map, pheromone, cell, exclusive, tau_scratch, eta_scratch):
     """Make ``cell``'s pheromone and heuristic readable; (tau in place?, eta in place?).
 
-    In place when ``exclusive`` (caught up, filled) or already so; else their values go
-    to ``tau_row`` and ``eta_row``, nothing shared written.
+    In place when already current, or ``exclusive`` (caught up, filled); else computed
+    into the scratch rows, nothing shared written (the threads' walks).
     """
     moves, eta_beta, ready, heuristic = walk_map
     tau, epoch, settles, now = pheromone
-    tau_current = epoch[cell] == now
-    if not tau_current:
+    tau_in_place = eta_in_place = True
+    if epoch[cell] != now:
         if exclusive:
             catch_up(tau, epoch, settles, now, cell)
-            tau_current = True
         else:
-            current_row(tau, epoch, settles, now, cell, tau_row)
-    eta_ready = ready[cell] != 0
-    if not eta_ready:
+            current_row(tau, epoch, settles, now, cell, tau_scratch)
+            tau_in_place = False
+    if ready[cell] == 0:
         if exclusive:
             fill_eta_row(heuristic, moves, cell, eta_beta[cell])
             ready[cell] = 1
-            eta_ready = True
         else:
-            fill_eta_row(heuristic, moves, cell, eta_row)
-    return tau_current, eta_ready
+            fill_eta_row(heuristic, moves, cell, eta_scratch)
+            eta_in_place = False
+    return tau_in_place, eta_in_place
 
 
 @njit(cache=True, inline="always")
-def choose_move(weight, total, n_allowed, best_d, q0, rng_state):
-    """The move taken among the allowed ones (``weight >= 0``), drawing as the reference does."""
-    if q0 > 0.0 and next_uniform(rng_state) < q0:
-        return best_d
-    chosen = -1
-    if total > 0.0:
-        r = next_uniform(rng_state) * total
-        acc = 0.0
-        for d in range(8):
-            if weight[d] >= 0.0:
-                acc += weight[d]
-                chosen = d
-                if r < acc:
-                    break
-    else:
-        # every weight underflowed to 0: choose uniformly among the allowed moves
-        pick = int(next_uniform(rng_state) * n_allowed)
-        for d in range(8):
-            if weight[d] >= 0.0:
-                chosen = d
-                if pick == 0:
-                    break
-                pick -= 1
-    return chosen
+def finish_walk(out, k, length, state, back):
+    """Ant ``k``'s counts once its walk is final; odd moves are diagonal."""
+    diagonal = 0
+    for step in range(length - 1):
+        diagonal += out.moves[k, step] & 1
+    out.length[k], out.n_straight[k], out.n_diagonal[k] = length, length - 1 - diagonal, diagonal
+    out.status[k], out.retreats[k] = state, back
 
 
 # -- pheromone updates (after the walks, in ant order) ----------------------------------
