@@ -16,7 +16,7 @@ Nothing is asserted; the script prints what it measured.
 
     python benchmarks/cover_bench.py                 # 100 plans (about 10 minutes on 2 quiet cores)
     python benchmarks/cover_bench.py --plans 20      # a quicker look
-    python benchmarks/cover_bench.py --plans 20 --phases jobs2   # the speed-up alone
+    python benchmarks/cover_bench.py --plans 20 --phases jobs2 --repeat 4   # the speed-up alone, 4 times
 """
 
 from __future__ import annotations
@@ -178,6 +178,9 @@ def main() -> None:
     parser.add_argument("--out", help="keep the campaigns here (default: a temporary folder, removed)")
     parser.add_argument("--phases", default="jobs2,kill,dask",
                         help="phases after jobs 1 (the reference), comma-separated (default jobs2,kill,dask)")
+    parser.add_argument("--repeat", type=int, default=1,
+                        help="run jobs 1 and jobs 2 this many times, alternately (the best of each is the least "
+                             "disturbed by other work on the machine)")
     args = parser.parse_args()
     phases = set(args.phases.split(","))
     root = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="cover_bench_"))
@@ -186,14 +189,20 @@ def main() -> None:
     print(f"{args.plans} generated plans (seeds {args.seed}..{args.seed + args.plans - 1}) x radii {RADII} m x "
           f"orderings {ORDERS} = {total} runs; {os.cpu_count()} cores; load average before: "
           f"{Path('/proc/loadavg').read_text().split()[:3]}")
-    lines, s2 = [], float("nan")
-    with Phase("jobs 1") as p1:
-        s1 = campaign_seconds(run(command(root / "jobs1", args.plans, args.seed, "--jobs", "1")))
-    lines.append((p1, s1, "reference", ""))
-    if "jobs2" in phases:
-        with Phase("jobs 2") as p2:
-            s2 = campaign_seconds(run(command(root / "jobs2", args.plans, args.seed, "--jobs", "2")))
-        lines.append((p2, s2, "equal to jobs 1" if same_rows(root / "jobs1", root / "jobs2") else "DIFFER", ""))
+    lines, ones, twos = [], [], []
+    for r in range(args.repeat if "jobs2" in phases else 1):
+        # alternated, so a burst of the machine's other work falls on both alike
+        tag = "" if r == 0 else f"_{r}"
+        with Phase(f"jobs 1{' #' + str(r + 1) if args.repeat > 1 else ''}") as p1:
+            ones.append(campaign_seconds(run(command(root / f"jobs1{tag}", args.plans, args.seed, "--jobs", "1"))))
+        lines.append((p1, ones[-1], "reference" if r == 0 else
+                      ("equal to jobs 1" if same_rows(root / "jobs1", root / f"jobs1{tag}") else "DIFFER"), ""))
+        if "jobs2" not in phases:
+            break
+        with Phase(f"jobs 2{' #' + str(r + 1) if args.repeat > 1 else ''}") as p2:
+            twos.append(campaign_seconds(run(command(root / f"jobs2{tag}", args.plans, args.seed, "--jobs", "2"))))
+        lines.append((p2, twos[-1], "equal to jobs 1" if same_rows(root / "jobs1", root / f"jobs2{tag}") else "DIFFER",
+                      ""))
     if "kill" in phases:
         lines.append(kill_phase(root, args.plans, args.seed, total))
     if "dask" in phases:
@@ -202,8 +211,11 @@ def main() -> None:
     for phase, seconds, rows, note in lines:
         print(f"| {phase.name} | {phase.wall:.1f} | {seconds:.1f} | {phase.own:.1f} | {phase.others:.2f} | {rows} "
               f"| {note} |")
-    print(f"\nspeed-up, campaign seconds jobs 1 / jobs 2: {s1 / s2:.2f}x (target >= 1.7x); "
-          f"load average after: {Path('/proc/loadavg').read_text().split()[:3]}")
+    if twos:
+        pairs = ", ".join(f"{a / b:.2f}x" for a, b in zip(ones, twos))
+        print(f"\nspeed-up, campaign seconds jobs 1 / jobs 2: {pairs}; best of each: {min(ones) / min(twos):.2f}x "
+              "(target >= 1.7x)")
+    print(f"load average after: {Path('/proc/loadavg').read_text().split()[:3]}")
     if not args.out:
         shutil.rmtree(root, ignore_errors=True)
 
