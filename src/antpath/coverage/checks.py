@@ -73,7 +73,6 @@ RULES: dict[str, Rule] = {
     "thin_tolerance_m": Rule("float", 0, 10.0, none="half a cell", unit="metres"),
     "yardstick": Rule("bool"),
     "edges": Rule("bool"),
-    "hooks": Rule("bool"),
     "mopup": Rule("bool"),
     "smooth": Rule("bool"),
 }

@@ -1,11 +1,8 @@
-"""The optional perimeter pass: follow the outer boundary of a room's reachable cells.
+"""Moore-neighbour tracing of the outer boundary of a mask's True cells (the wall passes' traces).
 
-Lanes reach the walls at their ends and the walls beside the first and last lanes; a
-perimeter pass first (``edges=True``) drives the robot's centre once along the room's outer
-boundary, as household robots do, so the strip beside every wall is cleaned even where the
-lanes' hooks are skipped. The boundary is traced with Moore-neighbour tracing (clockwise,
-8-connected); a diagonal step that would cut a corner is replaced, at assembly, by an exact
-transit.
+:mod:`.walls` traces every room's outer boundary and the boundary around each piece of
+furniture with it (clockwise, 8-connected); a diagonal step that would cut a corner is
+replaced there by an exact transit.
 
 Examples
 --------

@@ -30,7 +30,7 @@ class Segment:
 
     ``kind`` is ``"lane"`` (a straight cleaning pass), ``"transit"`` (an exact shortest path
     between two sweeps, or to and from the dock, and inside a cell the joins between lanes
-    and the hooks along walls) or ``"edge"`` (the perimeter pass).
+    and the connectors between lanes, the mop-up spots) or ``"edge"`` (a wall pass).
     """
 
     kind: str
@@ -51,7 +51,7 @@ class CoverResult:
     rotations_30: int = 0  # vertex turns over 30 degrees
     total_rotation_rad: float = 0.0
     execution_s: float = 0.0  # length / speed + rotation / turn speed
-    transit_m: float = 0.0  # length of the "transit" segments (joins and hooks included)
+    transit_m: float = 0.0  # length of the "transit" segments (connectors between lanes included)
     order: str = ""  # ordering method that produced this plan
     order_cost: float | None = None  # transit metres of the chosen order (the GTSP objective)
     yardstick_cost: float | None = None  # the strong solver's cost on the same matrix

@@ -12,7 +12,7 @@ in place) keeps the previous heading. The orientation is the quaternion
 ``(0, 0, sin(yaw / 2), cos(yaw / 2))``.
 
 Every pose has a kind (:func:`pose_kinds`): ``lane`` (a cleaning pass), ``transit`` (driving
-between sweeps, the joins and hooks inside a cell) or ``edge`` (the perimeter or wall pass);
+between sweeps, the connectors between lanes, the mop-up spots) or ``edge`` (a wall pass);
 a point where two segments meet takes the cleaning kind (a lane end is a lane pose).
 
 Thinning (:func:`thin_indices`, ``thin=True``, ``antpath cover --thin``) keeps both ends of
