@@ -163,6 +163,19 @@ def test_the_planners_warnings_go_into_the_row_not_onto_stderr(tmp_path, monkeyp
     assert "warning" not in capsys.readouterr().err
 
 
+def test_two_workers_after_a_cover_in_this_process(tmp_path):
+    # a cover in this process loads GNU OpenMP (its transit kernel runs threads); a worker forked
+    # from here would be killed at its first threaded kernel: the pool starts them from a fresh server
+    import antpath
+
+    plans = generate_maps(2, 0, tmp_path / "maps", size_m=(5.0, 4.0), rooms=(1, 2))
+    antpath.cover(antpath.load_map(plans[0]), robot_radius_m=0.3, order="nn2opt", yardstick=False)
+    specs = cover_specs([CoverMap(str(p), p.stem) for p in plans], radii_m=[0.3], orders=["nn2opt"], seeds=[0])
+    summary = run_cover_campaign(specs, tmp_path / "o" / "runs.csv", jobs=2, progress=False)
+    assert summary.ran == 2
+    assert [r["status"] for r in read_rows(tmp_path / "o" / "runs.csv")] == ["ok", "ok"]
+
+
 def test_dask_rows_equal_local_rows(tmp_path, dask_client):
     maps = [CoverMap(str(p), p.stem) for p in generate_maps(2, 0, tmp_path / "maps", size_m=(5.0, 4.0), rooms=(1, 2))]
     specs = cover_specs(maps, radii_m=[0.3], orders=["aco", "nn2opt"], seeds=[0])

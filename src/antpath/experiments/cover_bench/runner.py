@@ -34,6 +34,7 @@ Examples
 from __future__ import annotations
 
 import contextlib
+import multiprocessing
 import socket
 import time
 import warnings
@@ -106,7 +107,32 @@ def _serial(specs: Sequence[RunSpec]) -> Iterator[dict]:
         yield cover_row(spec)
 
 
+def openmp_in_use() -> bool:
+    """True when GNU OpenMP is loaded in this process (a numba ``prange`` kernel ran here).
+
+    A worker forked from such a process is terminated as soon as it runs a ``prange``
+    kernel itself (numba: "fork() called from a process already using GNU OpenMP"), and
+    every cover run does (the transit distances): a Python session that called
+    :func:`antpath.cover` before the campaign would lose every worker.
+
+    >>> isinstance(openmp_in_use(), bool)
+    True
+
+    Raises
+    ------
+    Nothing: where ``/proc`` is not there, False.
+    """
+    try:
+        return "libgomp" in Path("/proc/self/maps").read_text()
+    except OSError:
+        return False
+
+
 def _pool(jobs: int) -> ProcessPoolExecutor:
+    if openmp_in_use():
+        # workers forked from a fresh server process, not from this one
+        context = multiprocessing.get_context("forkserver")
+        return ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=close_inherited_locks)
     # the shared runner's pool when it has one (its workers end with this process)
     make = getattr(_campaign, "worker_pool", None)
     return make(jobs) if make is not None else ProcessPoolExecutor(max_workers=jobs, initializer=close_inherited_locks)
