@@ -49,13 +49,18 @@ def random_map(size: int, density: float, seed: int = 0) -> GridMap:
 
 
 def measure(grid: GridMap, algorithm: str, threads: int, seeds: range) -> dict:
-    """Median run time, ns per ant step and steps per walk over ``seeds``; the paths, to compare."""
+    """Median run time, ns per ant step (wall and CPU) and steps per walk over ``seeds``; the paths, to compare."""
     antpath.plan(grid, algorithm=algorithm, seed=0, iterations=2, threads=threads, optimum=False)  # warm-up
-    runs = [antpath.plan(grid, algorithm=algorithm, seed=s, threads=threads, optimum=False) for s in seeds]
+    runs, cpu = [], []
+    for s in seeds:
+        t0 = time.process_time()  # every thread of this process; wall time above it means waiting for a core
+        runs.append(antpath.plan(grid, algorithm=algorithm, seed=s, threads=threads, optimum=False))
+        cpu.append(time.process_time() - t0)
     walks = TABLE1.ants * TABLE1.iterations
     return dict(
         seconds=statistics.median(r.seconds for r in runs),
         ns_step=statistics.median(r.seconds / sum(r.history["steps"]) * 1e9 for r in runs),
+        cpu_ns_step=statistics.median(c / sum(r.history["steps"]) * 1e9 for c, r in zip(cpu, runs)),
         steps_walk=statistics.median(sum(r.history["steps"]) / walks for r in runs),
         arrived=statistics.median(sum(r.history["arrived"]) / walks for r in runs),
         paths=[r.path for r in runs],
@@ -66,7 +71,7 @@ def speed_table(sizes: list[int], threads: list[int], repeats: int) -> None:
     maps = [antpath.load_map("demo30")]
     maps += [random_map(n, 0.2) for n in sizes] + [random_map(n, 0.0) for n in sizes]
     header = (f"{'map':>11} {'algorithm':>9} {'threads':>7} {'run ms':>9} {'steps/walk':>10} {'arrived':>7} "
-              f"{'ns/step':>8} {'ratio':>6} {'x1 thread':>9}")
+              f"{'ns/step':>8} {'cpu ns':>7} {'ratio':>6} {'x1 thread':>9}")
     print(header)
     print("-" * len(header))
     yardstick: dict[tuple[str, int], float] = {}
@@ -80,11 +85,14 @@ def speed_table(sizes: list[int], threads: list[int], repeats: int) -> None:
                 single = single or m
                 if m["paths"] != single["paths"]:
                     raise SystemExit(f"{name} {algorithm}: {t} threads gave other paths than {threads[0]}")
+                ratio = m["ns_step"] / yardstick[algorithm, t]
                 print(f"{name:>11} {algorithm:>9} {t:>7} {m['seconds'] * 1e3:9.1f} {m['steps_walk']:10.1f} "
-                      f"{m['arrived']:7.0%} {m['ns_step']:8.1f} {m['ns_step'] / yardstick[algorithm, t]:6.2f} "
+                      f"{m['arrived']:7.0%} {m['ns_step']:8.1f} {m['cpu_ns_step']:7.1f} {ratio:6.2f} "
                       f"{single['seconds'] / m['seconds']:8.2f}x", flush=True)
-    print("\nratio = ns/step over demo30's (same algorithm and threads); x1 thread = run time with "
-          f"{threads[0]} thread(s) over this row's. Same paths for every thread count: checked.")
+    print("\nns/step: the run's wall time per ant step (result.seconds); cpu ns: this process's CPU time per step,")
+    print("every thread counted (below ns/step x threads: the threads waited for a core). ratio = ns/step over")
+    print(f"demo30's (same algorithm and threads); x1 thread = run time with {threads[0]} thread(s) over this row's.")
+    print("Same paths for every thread count: checked.")
     print("Targets: 256^2 and 1024^2 within 1.5x demo30's ns/step; 2 threads >= 1.6x one thread on 512^2 and larger.")
 
 

@@ -13,9 +13,11 @@ map and kept for every later run on it.
 
 ``threads`` walks the ants of an iteration on that many numba threads. Each ant draws
 from its own stream (seed, iteration, ant), and the pheromone update runs after all walks
-in ant order, so a seed gives the same result, bit for bit, for any thread count. ACS's
-local update (``local_xi > 0``) changes the pheromone between one ant and the next, so
-those colonies always walk their ants one at a time.
+in ant order, so a seed gives the same result, bit for bit, for any thread count. Threads
+start only after an iteration whose walks entered :data:`PARALLEL_MIN_CELLS` cells (less
+walking than that does not pay for starting and joining them). ACS's local update
+(``local_xi > 0``) changes the pheromone between one ant and the next, so those colonies
+always walk their ants one at a time.
 
 Examples
 --------
@@ -32,6 +34,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import os
 import time
 import weakref
 from collections.abc import Callable, Iterator
@@ -88,7 +91,8 @@ def _warm() -> None:
     """The warm-up: each kernel once on a tiny problem."""
     # pragma: no mutate start (a warm-up: what it runs changes only when the kernels compile, see docs/mutation.md)
     grid = GridMap(np.zeros((1, 2), dtype=bool))
-    preset = ColonyConfig(ants=1, iterations=2, backtrack=True, q0=0.5, local_xi=0.1)
+    # two ants: with one, the step-major walk buffers would also pass for C-ordered (another compile)
+    preset = ColonyConfig(ants=2, iterations=2, backtrack=True, q0=0.5, local_xi=0.1)
     for alpha in (1.0, 2.0):  # the walk has an alpha == 1 fast path: compile both types alike
         for deposit in ("all", "acs"):
             _run(grid, (0, 0), (0, 1), preset.with_overrides(alpha=alpha, deposit=deposit), 1, {})
@@ -96,10 +100,17 @@ def _warm() -> None:
 
 
 def _warm_parallel() -> None:
-    """The threaded walk kernel once, on two ants."""
+    """The threaded walk kernel once, on two ants (called directly: so short a run would not start threads)."""
     # pragma: no mutate start (a warm-up, as _warm)
+    # threads that spin while they wait for the next iteration take a core from the main thread's
+    # updates (and from everyone else on a shared machine; twice the CPU and half the speed measured
+    # here): OpenMP threads that sleep instead, unless the environment says otherwise. Read once,
+    # when the threads first start: now.
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     grid = GridMap(np.zeros((1, 2), dtype=bool))
-    _run(grid, (0, 0), (0, 1), ColonyConfig(ants=2, iterations=2), 1, {}, threads=2)
+    colony = _setup(grid, (0, 0), (0, 1), ColonyConfig(ants=2, iterations=2), 1, {}, threads=2)
+    kernel.construct_walks_parallel(colony.walk_map, colony.tau.lazy(), colony.walk_rule, colony.start, colony.goal,
+                                    2, colony.seed_word, 1, colony.out)
     # pragma: no mutate end
 
 

@@ -25,9 +25,10 @@ Randomness comes from a xorshift64* generator. Ant ``k`` of iteration ``n`` draw
 its own stream, started at ``ant_stream(seed_word, n, k)`` (a splitmix64 hash of the
 three), so a walk depends on the seed, the iteration and the ant, never on which thread
 walks it or how many ants another thread walked first. :func:`construct_walks` walks the
-ants one after another; :func:`construct_walks_parallel` walks them in ``chunks`` on
-numba threads (``prange``) and reads the shared pheromone and heuristic without writing
-them, computing a stale cell's values on the fly; both give the same walks.
+ants one after another; :func:`construct_walks_parallel` walks them in chunks on numba
+threads (``prange``) and reads the shared pheromone and heuristic without writing them,
+computing a stale cell's values on the fly; both first bring the cells of the last
+iteration's walks up to date in one pass, and both give the same walks.
 :mod:`antpath.aco.reference` holds the same steps in plain Python; the tests hold the
 two equal.
 
