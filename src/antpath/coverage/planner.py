@@ -30,8 +30,8 @@ import numpy as np
 from ..errors import InvalidParameter
 from ..grid import GridMap
 from ..warmup import warm_once
-from .evaluate import evaluate, path_length_cells
-from .lanes import lane_spacing
+from .evaluate import evaluate, path_length_cells, swept
+from .lanes import Connector, lane_spacing
 from .order.instance import OrderResult
 from .order.nn2opt import nearest_neighbour
 from .order.yardstick import BUDGET_S as YARDSTICK_BUDGET_S
@@ -42,7 +42,8 @@ from .rooms import MAX_ROOM_M2, segment_rooms
 from .smooth import pull_path
 from .space import configuration_space
 from .sweeps import Timer, room_tasks
-from .transit import MaskGraph
+from .transit import PARALLEL_SOURCES, MaskGraph
+from .walls import pull_straight
 
 STAGES = ("space", "rooms", "walls", "decomposition", "lanes", "cost_matrix", "ordering", "assembly", "mopup",
           "smoothing", "evaluation")
@@ -212,10 +213,17 @@ def ensure_compiled() -> float:
 
 def _warm() -> None:
     """The warm-up: each kernel once on a tiny problem."""
-    graph = MaskGraph(np.ones((2, 2), bool))
+    graph = MaskGraph(np.ones((4, 4), bool))
     graph.distances([(0, 0)], [(1, 1)])
+    graph.distances([(0, 0)] * PARALLEL_SOURCES, [(1, 1)])  # the threaded search
     graph.path((0, 0), (1, 1))
     evaluate(np.array([[0, 0], [1, 1]]), radius=1.0, sweepable=np.ones((2, 2), bool), free=np.ones((2, 2), bool))
+    stairs = np.array([[1, 0], [1, 1], [2, 2], [2, 3]])
+    open_floor = np.zeros((4, 4), bool)
+    pull_straight(stairs, ~open_floor, open_floor, 1.0)  # the wall passes' string pulling
+    pull_path(stairs, [(0, 3)], open_floor, open_floor, 1.0)  # the any-angle stage
+    swept(stairs, (4, 4), 1.0)
+    Connector(~open_floor).join((0, 0), (3, 1))  # lane connectors, repaired traces
 
 
 def _check(order, sweep_angle, speed, turn_speed) -> tuple[int, ...]:
