@@ -204,3 +204,25 @@ def test_transit_distances_are_the_same_on_one_thread_and_on_every_thread():
     every = g.distances(src, dst)
     assert np.array_equal(np.where(np.isinf(one), -1, one), np.where(np.isinf(every), -1, every))
     assert np.isfinite(one).any()
+
+
+def test_a_pool_forked_after_a_threaded_search_still_runs_it():
+    # GNU OpenMP kills a forked child at its first parallel region; antpath picks a fork-safe layer
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from antpath.coverage.transit import MaskGraph
+
+    g = MaskGraph(np.ones((20, 20), bool))
+    here = float(g.distances(g.cells[:10], g.cells[:5]).sum())
+    # an executor, not a Pool: a killed worker raises BrokenProcessPool instead of hanging
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
+        there = list(pool.map(_distances_in_a_worker, range(2), timeout=120))
+    assert there == [here, here]
+
+
+def _distances_in_a_worker(_):
+    from antpath.coverage.transit import MaskGraph
+
+    g = MaskGraph(np.ones((20, 20), bool))
+    return float(g.distances(g.cells[:10], g.cells[:5]).sum())

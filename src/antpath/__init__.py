@@ -14,6 +14,7 @@ Examples
 31.5563
 """
 
+from . import _threads  # noqa: F401  (first: numba's threading layer, before any parallel kernel runs)
 from .coverage import cover as cover
 from .errors import (
     AntpathError,
