@@ -12,3 +12,15 @@ def test_sweep_on_a_map_with_a_blocked_corner_does_not_advise_start(capsys, tmp_
                          "--out", tmp_path / "o", "--no-progress")
     line = assert_one_line_error(code, out, err, ["corner to corner", "--maps"])
     assert "--start ROW,COL" not in line
+
+
+def test_sweep_at_a_port_that_is_not_a_dask_scheduler_is_one_line_not_a_hang(capsys, tmp_path):
+    import socket
+
+    with socket.socket() as silent:  # accepts connections, never says a word
+        silent.bind(("127.0.0.1", 0))
+        silent.listen(4)
+        port = silent.getsockname()[1]
+        code, out, err = run(capsys, "sweep", "--maps", "demo20", "--param", "beta=1", "--seeds", "1",
+                             "--out", tmp_path / "o", "--no-progress", "--scheduler", f"tcp://127.0.0.1:{port}")
+    assert_one_line_error(code, out, err, ["cannot reach the dask scheduler", "no answer within"])

@@ -32,6 +32,7 @@ import math
 import multiprocessing
 import os
 import signal
+import socket
 import sys
 import threading
 import time
@@ -41,6 +42,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any, TextIO
+from urllib.parse import urlsplit
 
 from ..errors import AntpathWarning, CampaignError, CampaignLocked, OutputExists, OutputWriteError
 from ..grid import Cell, GridMap
@@ -567,6 +569,48 @@ def _require_dask() -> None:
         raise CampaignError(DASK_MISSING) from None
 
 
+#: seconds a scheduler address gets to accept a TCP connection
+CONNECT_SECONDS = 3.0
+DASK_PORT = 8786
+
+
+def check_scheduler(scheduler: Any) -> None:
+    """Refuse at once a ``tcp://HOST:PORT`` where no dask scheduler answers (``local`` and Clients pass).
+
+Nothing listening, no connection within :data:`CONNECT_SECONDS`, or a server that sends
+no handshake in that time (dask's own ``Client`` would wait for it without end) is one
+line; a ``tls://`` address is only connected to (its server speaks second).
+
+    >>> check_scheduler("local")
+
+    Raises
+    ------
+    CampaignError
+        The address is malformed, or no connection within :data:`CONNECT_SECONDS`.
+    """
+    if not isinstance(scheduler, str) or scheduler == "local":
+        return
+    parts = urlsplit(scheduler)
+    if parts.scheme not in ("tcp", "tls") or not parts.hostname:
+        raise CampaignError(f"--scheduler must be tcp://HOST:PORT or 'local', got {scheduler!r}")
+    try:
+        port = parts.port or DASK_PORT
+    except ValueError:
+        raise CampaignError(f"--scheduler {scheduler}: the port must be a number from 0 to 65535") from None
+    try:
+        with socket.create_connection((parts.hostname, port), timeout=CONNECT_SECONDS) as conn:
+            # a dask scheduler writes its handshake on accept; dask's own client would wait for it forever
+            if parts.scheme == "tcp" and not conn.recv(1):
+                raise ConnectionResetError(0, "it closed the connection")
+    except OSError as exc:
+        why = f"no answer within {CONNECT_SECONDS:g} s" if isinstance(exc, TimeoutError) else \
+            str(exc.strerror or exc).lower()
+        raise CampaignError(
+            f"cannot reach the dask scheduler at {scheduler} ({why}); start one "
+            "('dask scheduler', then 'dask worker ADDRESS') and pass the address it prints, or drop --scheduler"
+        ) from None
+
+
 def dask_client(scheduler: Any):
     """A dask Client for ``"tcp://HOST:PORT"``, ``"local"`` (a LocalCluster) or a Client.
 
@@ -583,6 +627,7 @@ def dask_client(scheduler: Any):
         return Client(cluster), True
     if not (isinstance(scheduler, str) and "://" in scheduler):
         raise CampaignError(f"--scheduler must be tcp://HOST:PORT or 'local', got {scheduler!r}")
+    check_scheduler(scheduler)  # dask's Client waits without end on a server that is not a scheduler
     try:
         return Client(scheduler, timeout="10s"), True
     except (OSError, TimeoutError) as exc:

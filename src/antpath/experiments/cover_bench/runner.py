@@ -35,22 +35,22 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing
-import socket
 import time
 import warnings
 from collections.abc import Iterable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 from typing import Any
-from urllib.parse import urlsplit
 
-from ...errors import AntpathWarning, CampaignError
+from ...errors import AntpathWarning
 from .. import campaign as _campaign
-from ..campaign import (
+from ..campaign import (  # noqa: F401  (re-exported)
+    CONNECT_SECONDS,
     CampaignSummary,
     Progress,
     RowWriter,
     RunSpec,
+    check_scheduler,
     clamp_jobs,
     close_inherited_locks,
     dask_client,
@@ -58,47 +58,6 @@ from ..campaign import (
     unique,
 )
 from .runs import cover_row
-
-#: seconds a scheduler address gets to accept a TCP connection
-CONNECT_SECONDS = 3.0
-DASK_PORT = 8786
-
-
-def check_scheduler(scheduler: Any) -> None:
-    """Refuse at once a ``tcp://HOST:PORT`` where no dask scheduler answers (``local`` and Clients pass).
-
-Nothing listening, no connection within :data:`CONNECT_SECONDS`, or a server that sends
-no handshake in that time (dask's own ``Client`` would wait for it without end) is one
-line; a ``tls://`` address is only connected to (its server speaks second).
-
-    >>> check_scheduler("local")
-
-    Raises
-    ------
-    CampaignError
-        The address is malformed, or no connection within :data:`CONNECT_SECONDS`.
-    """
-    if not isinstance(scheduler, str) or scheduler == "local":
-        return
-    parts = urlsplit(scheduler)
-    if parts.scheme not in ("tcp", "tls") or not parts.hostname:
-        raise CampaignError(f"--scheduler must be tcp://HOST:PORT or 'local', got {scheduler!r}")
-    try:
-        port = parts.port or DASK_PORT
-    except ValueError:
-        raise CampaignError(f"--scheduler {scheduler}: the port must be a number from 0 to 65535") from None
-    try:
-        with socket.create_connection((parts.hostname, port), timeout=CONNECT_SECONDS) as conn:
-            # a dask scheduler writes its handshake on accept; dask's own client would wait for it forever
-            if parts.scheme == "tcp" and not conn.recv(1):
-                raise ConnectionResetError(0, "it closed the connection")
-    except OSError as exc:
-        why = f"no answer within {CONNECT_SECONDS:g} s" if isinstance(exc, TimeoutError) else \
-            str(exc.strerror or exc).lower()
-        raise CampaignError(
-            f"cannot reach the dask scheduler at {scheduler} ({why}); start one "
-            "('dask scheduler', then 'dask worker ADDRESS') and pass the address it prints, or drop --scheduler"
-        ) from None
 
 
 # -- executors ---------------------------------------------------------------------------
