@@ -24,3 +24,16 @@ def test_sweep_at_a_port_that_is_not_a_dask_scheduler_is_one_line_not_a_hang(cap
         code, out, err = run(capsys, "sweep", "--maps", "demo20", "--param", "beta=1", "--seeds", "1",
                              "--out", tmp_path / "o", "--no-progress", "--scheduler", f"tcp://127.0.0.1:{port}")
     assert_one_line_error(code, out, err, ["cannot reach the dask scheduler", "no answer within"])
+
+
+def test_cover_bench_force_replaces_a_generated_map_file_antpath_did_not_write(capsys, tmp_path):
+    maps = tmp_path / "o" / "maps"
+    maps.mkdir(parents=True)
+    (maps / "plan_0_rooms.png").write_bytes(b"not ours")
+    argv = ["cover-bench", "--generate", "1", "--seed", "0", "--plan-size", "6,5", "--plan-rooms", "1,2",
+            "--radius-m", "0.3", "--order", "nn2opt", "--out", tmp_path / "o", "--no-progress"]
+    code, out, err = run(capsys, *argv)
+    assert_one_line_error(code, out, err, ["--force"])
+    code, out, err = run(capsys, *argv, "--force")
+    assert code == 0, err
+    assert (maps / "plan_0_rooms.png").read_bytes()[:4] == b"\x89PNG"

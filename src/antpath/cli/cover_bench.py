@@ -88,7 +88,8 @@ def add_parser(subparsers: Any) -> None:
     again = p.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true", help="keep DIR/runs.csv's rows, run only the missing")
     again.add_argument("--overwrite", action="store_true", help="replace an existing DIR/runs.csv")
-    p.add_argument("--force", action="store_true", help="replace a report or figure in DIR antpath did not write")
+    p.add_argument("--force", action="store_true",
+                   help="replace a report, figure or generated map in DIR that antpath did not write")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.set_defaults(run=run)
 

@@ -119,7 +119,7 @@ def cover_bench(paths: Sequence[str | os.PathLike] = (), out: str | os.PathLike 
         if generate:
             announce(f"generating {generate} floor plan{'s' if generate != 1 else ''} in {folder / MAPS_FOLDER}",
                      progress)
-            made = generate_maps(generate, seed, folder / MAPS_FOLDER, size_m=size_m, rooms=plan_rooms)
+            made = generate_maps(generate, seed, folder / MAPS_FOLDER, size_m=size_m, rooms=plan_rooms, force=force)
             known = {m.path for m in maps}  # a generated plan also given as a MAP runs once
             maps += [m for m in collect_maps(made, room_labels=["auto"] if room_labels else None) if m.path not in known]
         specs = cover_specs(maps, radii_m=radii_m, orders=orders, seeds=range(seeds), yardstick=yardstick,

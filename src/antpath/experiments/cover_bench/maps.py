@@ -240,7 +240,7 @@ def plan_path(folder: Path, seed: int) -> Path:
 
 
 def generate_maps(n: int, seed: int, folder: str | os.PathLike, *, size_m: tuple[float, float] = (14.0, 10.0),
-                  rooms: tuple[int, int] = (3, 7)) -> list[Path]:
+                  rooms: tuple[int, int] = (3, 7), force: bool = False) -> list[Path]:
     """Generate plans ``seed .. seed + n - 1`` into ``folder`` (YAML + PGM + room labels PNG).
 
     Files antpath wrote there before are replaced (by the same bytes); anything else is
@@ -276,8 +276,9 @@ def generate_maps(n: int, seed: int, folder: str | os.PathLike, *, size_m: tuple
     for s in range(seed, seed + n):
         plan = generate_floorplan(s, width_m=size_m[0], height_m=size_m[1], rooms=rooms)
         path = plan_path(folder, s)
-        labels = check_output(path.with_name(path.stem + LABELS_SIBLING + ".png"), "--out", kind="floorplan")
-        save_floorplan(plan, path)
+        labels = check_output(path.with_name(path.stem + LABELS_SIBLING + ".png"), "--out", kind="floorplan",
+                              force=force)
+        save_floorplan(plan, path, force=force)
         _rooms_png(plan.rooms, labels)
         out.append(path)
     return out
