@@ -174,6 +174,14 @@ def add_parser(subparsers: Any) -> None:
     p.add_argument("--no-edges", action="store_true",
                    help="no wall passes: lanes alone, the strips beside walls left to the mop-up (a baseline)")
     p.add_argument("--edges", action="store_true", help=argparse.SUPPRESS)  # walls first is the default now
+    p.add_argument("--battery-m", type=number, metavar="M",
+                   help="cut the plan into sorties dock -> work -> dock of at most M metres each (less --reserve)")
+    p.add_argument("--battery-s", type=number, metavar="S",
+                   help="the same in seconds of driving (length / speed + rotation / turn speed)")
+    p.add_argument("--reserve", type=number, default=0.2, metavar="F",
+                   help="share of the battery kept back (default 0.2: vacuums head home at 20-30 %%)")
+    p.add_argument("--charge-s", type=number, default=0.0, metavar="S",
+                   help="seconds at the dock between two sorties, counted in the total (default 0)")
     p.add_argument("--no-smooth", action="store_true",
                    help="keep the 8-connected cell path (default: pulled straight by line of sight into "
                         "any-angle segments that keep every cleaned cell)")
@@ -381,6 +389,11 @@ def run(args: argparse.Namespace) -> int:
     from .stages import StageProgress
 
     options = cover_options(args)
+    battery = args.battery_m is not None or args.battery_s is not None
+    if battery:
+        from ..coverage.sorties import check_battery
+
+        check_battery(args.battery_m, args.battery_s, args.reserve, args.charge_s, flags=True)
     cell, metres = parse_pair(args.start, "--start", int), parse_pair(args.start_m, "--start-m", float)
     check_outputs(args)
     grid = load_map(args.map, resolution=args.resolution)
@@ -403,12 +416,44 @@ def run(args: argparse.Namespace) -> int:
             results.append(cover(grid, start, order=o, progress=bar, **options))
     best = best_of(results)
     payload = best.to_dict() if len(results) == 1 else {"results": [r.to_dict() for r in results], "best": best.order}
+    sorties = _sorties(args, best, payload) if battery else None
     write_outputs(args, grid, best, payload)
     if args.json:
         print(json.dumps(payload))
     else:
         print(format_table(args.map, grid, results, radius_note, best if len(results) > 1 else None))
+        if sorties is not None:
+            print("\n" + sortie_table(sorties))
     return 0
+
+
+def _sorties(args: argparse.Namespace, result, payload: dict):
+    """The best plan cut into battery sorties; their JSON under ``sorties`` in the payload."""
+    from ..coverage.sorties import plan_sorties
+
+    plan = plan_sorties(result, budget_m=args.battery_m, budget_s=args.battery_s, reserve=args.reserve,
+                        charge_s=args.charge_s, flags=True)
+    payload["sorties"] = plan.to_dict()
+    return plan
+
+
+def sortie_table(plan) -> str:
+    """One line per sortie, then the totals beside the naive cut's.
+
+    Examples
+    --------
+    >>> from antpath.coverage.sorties import SortiePlan
+    >>> sortie_table(SortiePlan([], [], 100.0, "m", 0.2, 0.0)).splitlines()[0]
+    'sorties (battery 100 m, reserve 0.2: at most 80 m each)'
+    """
+    cap = plan.budget * (1 - plan.reserve)
+    lines = [f"sorties (battery {plan.budget:g} {plan.unit}, reserve {plan.reserve:g}: at most {cap:g} {plan.unit} each)",
+             "sortie  path points      length m   seconds  coverage gained %"]
+    for k, s in enumerate(plan.sorties, start=1):
+        lines.append(f"{k:>6}  {s.start:>6}-{s.end:<6} {s.length_m:>10.1f} {s.seconds:>9.0f} {100 * s.coverage_gained:>18.2f}")
+    lines.append(f"total {plan.total_s:.0f} s with {len(plan.sorties)} sorties and {plan.charge_s:g} s charging between; "
+                 f"the naive cut (on until the battery ends): {plan.naive_total_s:.0f} s with {len(plan.naive)}")
+    return "\n".join(lines)
 
 
 def write_outputs(args: argparse.Namespace, grid, result, payload: dict) -> None:
