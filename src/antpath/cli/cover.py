@@ -40,16 +40,23 @@ Reachable: cells whose centre is farther than r from every obstacle centre, join
 to the dock without corner cutting. Sweepable: free cells within r of a reachable
 centre. Coverage = covered sweepable / sweepable, covered meaning within r of the path;
 "of free" = covered / all free floor, and a warning names the floor the robot cannot
-reach and why. Rooms are cleaned one at a time; the order of the work in each room is
-a generalized TSP solved by --order (aco: the ant colony, nn2opt: nearest neighbour +
-2-opt, best: the cheapest of aco, nn2opt and the yardstick, all: one row per
-ordering); the yardstick's cost is printed beside it (within --yardstick-budget-s).
+reach and why. Rooms are cleaned one at a time: walls first (one pass along every wall
+and piece of furniture; --no-edges: none), then lanes a tool width apart over what the
+wall passes left, then mop-up spots; the order of that work in each room, and the way
+each piece is driven, is a generalized TSP on the driven seconds, solved by --order
+(aco: the ant colony, nn2opt: nearest neighbour + 2-opt, best: the cheapest of aco,
+nn2opt and the yardstick, greedy: plain nearest neighbour, all: one row per ordering);
+the path is then pulled straight into any-angle segments that keep every cleaned cell
+(--no-smooth: the 8-connected cell path). The yardstick's plan is driven beside it
+(within --yardstick-budget-s). With --battery-m or --battery-s the plan is cut into
+sorties dock -> work -> dock (docs/missions.md).
 The start defaults to a reachable cell near the map's origin."""
 
 EPILOG = """\
 output: one row per ordering: coverage % of the sweepable and of the free floor,
 path length, execution time s (length / speed + rotation / turn speed), order cost
-(what the ordering minimises, docs/ordering.md), the yardstick's cost, gap %, seconds
+(the plan's driven seconds, what the ordering minimises, docs/ordering.md), the
+driven seconds of the yardstick's plan, gap %, seconds
 (compile time and the yardstick apart) and the yardstick's own seconds, then the time
 of every stage. With --order all, * marks the row with the lowest execution time: the
 plan written to --plot, --animate, --poses and --json-out. --json prints one object
