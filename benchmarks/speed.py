@@ -9,11 +9,14 @@ the result is the same for any thread count, which the script checks too). Maps:
 - ``random N`` (N = 256, 512, 1024): 20 % of the cells blocked at random. The ants of the
   paper's rules deadlock after 10-30 steps on such maps (no ant arrives), so fixed per-run
   and per-iteration costs weigh most here;
-- ``open N``: no obstacle; every ant walks until it arrives (hundreds to thousands of
-  steps), where walking both cores pays.
+- ``open N``: no obstacle; walks are long (about 115 steps for ``aco``, whose ants trap
+  themselves in their own trail, 340-1200 for ``tiaco``), the rows where an iteration can
+  walk enough (20,000 cells) for threads to start.
 
-``ratio`` is ns/step over demo30's (same algorithm and threads); ``x1 thread`` is the
-run time with 1 thread over this row's. Then the kernels' compile time (fresh processes:
+``ns/step`` is wall time, ``cpu ns`` this process's CPU time (every thread) per step: on a
+machine shared with other work the first also counts the waits for a core. ``ratio`` is
+cpu ns over demo30's (same algorithm and threads); ``x1 thread`` is the wall time with
+1 thread over this row's. Then the kernels' compile time (fresh processes:
 cold, empty numba cache; warm, loading it) and, with ``--python``, the per-ant Python loop
 that peer projects write, on demo30 and random 256.
 
@@ -33,6 +36,7 @@ import time
 import numpy as np
 
 import antpath
+from antpath.aco.colony import PARALLEL_MIN_CELLS
 from antpath.aco.heuristic import edge_heuristic
 from antpath.aco.presets import PRESETS
 from antpath.grid import MOVE_COST, GridMap
@@ -46,6 +50,15 @@ def random_map(size: int, density: float, seed: int = 0) -> GridMap:
     blocked = np.random.default_rng(seed).random((size, size)) < density
     blocked[0, 0] = blocked[-1, -1] = False
     return GridMap(blocked, name=f"{'random' if density else 'open'} {size}")
+
+
+def threaded_iterations(result, threads: int) -> int:
+    """Iterations that walked on threads: those after one whose walks entered PARALLEL_MIN_CELLS cells."""
+    if threads == 1:
+        return 0
+    h = result.history
+    cells = [s - 2 * r + TABLE1.ants for s, r in zip(h["steps"], h["retreats"])]  # steps = cells - ants + 2 retreats
+    return sum(1 for c in cells[:-1] if c >= PARALLEL_MIN_CELLS)
 
 
 def measure(grid: GridMap, algorithm: str, threads: int, seeds: range) -> dict:
@@ -63,6 +76,7 @@ def measure(grid: GridMap, algorithm: str, threads: int, seeds: range) -> dict:
         cpu_ns_step=statistics.median(c / sum(r.history["steps"]) * 1e9 for c, r in zip(cpu, runs)),
         steps_walk=statistics.median(sum(r.history["steps"]) / walks for r in runs),
         arrived=statistics.median(sum(r.history["arrived"]) / walks for r in runs),
+        threaded=statistics.median(threaded_iterations(r, threads) / TABLE1.iterations for r in runs),
         paths=[r.path for r in runs],
     )
 
@@ -70,8 +84,8 @@ def measure(grid: GridMap, algorithm: str, threads: int, seeds: range) -> dict:
 def speed_table(sizes: list[int], threads: list[int], repeats: int) -> None:
     maps = [antpath.load_map("demo30")]
     maps += [random_map(n, 0.2) for n in sizes] + [random_map(n, 0.0) for n in sizes]
-    header = (f"{'map':>11} {'algorithm':>9} {'threads':>7} {'run ms':>9} {'steps/walk':>10} {'arrived':>7} "
-              f"{'ns/step':>8} {'cpu ns':>7} {'ratio':>6} {'x1 thread':>9}")
+    header = (f"{'map':>11} {'algorithm':>9} {'threads':>7} {'on threads':>10} {'run ms':>9} {'steps/walk':>10} "
+              f"{'arrived':>7} {'ns/step':>8} {'cpu ns':>7} {'ratio':>6} {'x1 thread':>9}")
     print(header)
     print("-" * len(header))
     yardstick: dict[tuple[str, int], float] = {}
@@ -81,18 +95,20 @@ def speed_table(sizes: list[int], threads: list[int], repeats: int) -> None:
             single: dict | None = None
             for t in threads:
                 m = measure(grid, algorithm, t, range(repeats))
-                yardstick.setdefault((algorithm, t), m["ns_step"])
+                yardstick.setdefault((algorithm, t), m["cpu_ns_step"])
                 single = single or m
                 if m["paths"] != single["paths"]:
                     raise SystemExit(f"{name} {algorithm}: {t} threads gave other paths than {threads[0]}")
-                ratio = m["ns_step"] / yardstick[algorithm, t]
-                print(f"{name:>11} {algorithm:>9} {t:>7} {m['seconds'] * 1e3:9.1f} {m['steps_walk']:10.1f} "
-                      f"{m['arrived']:7.0%} {m['ns_step']:8.1f} {m['cpu_ns_step']:7.1f} {ratio:6.2f} "
+                ratio = m["cpu_ns_step"] / yardstick[algorithm, t]
+                print(f"{name:>11} {algorithm:>9} {t:>7} {m['threaded']:10.0%} {m['seconds'] * 1e3:9.1f} "
+                      f"{m['steps_walk']:10.1f} {m['arrived']:7.0%} {m['ns_step']:8.1f} {m['cpu_ns_step']:7.1f} {ratio:6.2f} "
                       f"{single['seconds'] / m['seconds']:8.2f}x", flush=True)
     print("\nns/step: the run's wall time per ant step (result.seconds); cpu ns: this process's CPU time per step,")
-    print("every thread counted (below ns/step x threads: the threads waited for a core). ratio = ns/step over")
-    print(f"demo30's (same algorithm and threads); x1 thread = run time with {threads[0]} thread(s) over this row's.")
-    print("Same paths for every thread count: checked.")
+    print("every thread counted (below ns/step x threads: the threads waited for a core, the machine being busy).")
+    print(f"on threads: the iterations that walked on threads (after one that entered {PARALLEL_MIN_CELLS:,} cells; "
+          "elsewhere 2 threads\nrun the one-thread kernel, and their x1 thread is the machine's noise). "
+          "ratio = cpu ns over demo30's (same\nalgorithm and threads): the work per step, whatever else runs;")
+    print(f"x1 thread = wall time with {threads[0]} thread(s) over this row's. Same paths for every thread count: checked.")
     print("Targets: 256^2 and 1024^2 within 1.5x demo30's ns/step; 2 threads >= 1.6x one thread on 512^2 and larger.")
 
 
@@ -160,14 +176,14 @@ def python_table(repeats: int) -> None:
           "(the loop runs 2 iterations on random 256).")
 
 
-def compile_seconds() -> tuple[float, float]:
-    """(cold compile, warm cache load) of the kernels, each in a fresh process."""
-    code = "from antpath.aco.colony import ensure_compiled; print(ensure_compiled())"
+def compile_seconds() -> list[tuple[float, float]]:
+    """[(cold, warm) of the one-thread kernels, (cold, warm) of the threaded one], each pair in fresh processes."""
+    code = "from antpath.aco.colony import ensure_compiled; print(ensure_compiled(), ensure_compiled(parallel=True))"
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        runs = [float(subprocess.run([sys.executable, "-c", code], env=env, check=True,
-                                     capture_output=True, text=True).stdout) for _ in range(2)]
-    return runs[0], runs[1]
+        runs = [[float(x) for x in subprocess.run([sys.executable, "-c", code], env=env, check=True,
+                                                  capture_output=True, text=True).stdout.split()] for _ in range(2)]
+    return [(runs[0][0], runs[1][0]), (runs[0][1], runs[1][1])]
 
 
 def _numbers(text: str) -> list[int]:
@@ -185,8 +201,9 @@ def main() -> None:
     # the table is wall time: on a machine shared with other work it says so
     print(f"{os.cpu_count()} cores; load average {os.getloadavg()[0]:.1f} at the start", flush=True)
     if not args.no_compile:
-        cold, warm = compile_seconds()
-        print(f"kernel compile: {cold:.2f} s cold (empty cache), {warm:.2f} s warm (cache load), once per process\n")
+        (cold, warm), (cold_threads, warm_threads) = compile_seconds()
+        print(f"kernel compile: {cold:.2f} s cold (empty cache), {warm:.2f} s warm (cache load), once per process; "
+              f"the threaded walk kernel, on its first use: {cold_threads:.2f} s cold, {warm_threads:.2f} s warm\n")
     speed_table(args.sizes, args.threads, args.repeats)
     if args.python:
         print()
