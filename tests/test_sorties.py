@@ -71,3 +71,31 @@ def test_cover_battery_on_the_command_line(capsys, tmp_path):
     code, out, err = run(capsys, "cover", path, "--resolution", "0.05", "--battery-m", "15", "--battery-s", "9",
                          "--no-progress")
     assert_one_line_error(code, out, err, ["--battery-m", "--battery-s", "one of them"])
+
+
+def test_each_sortie_gets_its_own_pose_file_dock_to_dock(capsys, tmp_path):
+    path = tmp_path / "hall.npy"
+    np.save(path, np.zeros((30, 80), bool))
+    poses = tmp_path / "plan.csv"
+    code, out, err = run(capsys, "cover", path, "--resolution", "0.05", "--robot-radius-m", "0.15", "--battery-m", "15",
+                         "--order", "nn2opt", "--no-yardstick", "--no-progress", "--poses", poses)
+    assert code == 0, err
+    files = sorted(tmp_path.glob("plan_sortie*.csv"))
+    assert len(files) >= 2
+    kinds = set()
+    for f in files:
+        rows = f.read_text().splitlines()[1:]
+        rows = [r for r in rows if r and not r.startswith("#")]
+        first, last = rows[0].split(",")[:2], rows[-1].split(",")[:2]
+        assert first == last  # each sortie starts and ends at the dock
+        kinds |= {r.split(",")[3] for r in rows}
+    assert kinds == {"transit", "lane", "edge"}
+
+
+def test_a_sortie_as_a_result_keeps_the_segment_kinds(hall):
+    _, r = hall
+    plan = plan_sorties(r, budget_m=20.0)
+    for s in plan.sorties:
+        view = s.as_result(r)
+        assert view.segments[0].start == 0 and view.segments[-1].end == len(s.path) - 1
+        assert all(a.end == b.start for a, b in zip(view.segments, view.segments[1:]))

@@ -425,6 +425,8 @@ def run(args: argparse.Namespace) -> int:
     payload = best.to_dict() if len(results) == 1 else {"results": [r.to_dict() for r in results], "best": best.order}
     sorties = _sorties(args, best, payload) if battery else None
     write_outputs(args, grid, best, payload)
+    if sorties is not None and args.poses:
+        _sortie_poses(args, best, sorties)
     if args.json:
         print(json.dumps(payload))
     else:
@@ -442,6 +444,18 @@ def _sorties(args: argparse.Namespace, result, payload: dict):
                         charge_s=args.charge_s, flags=True)
     payload["sorties"] = plan.to_dict()
     return plan
+
+
+def _sortie_poses(args: argparse.Namespace, result, plan) -> None:
+    """Beside --poses FILE, one pose file per sortie: FILE's stem + _sortieK, the same format."""
+    from pathlib import Path
+
+    from ..io.poses import save_poses
+
+    target = Path(args.poses)
+    for k, sortie in enumerate(plan.sorties, start=1):
+        save_poses(sortie.as_result(result), target.with_name(f"{target.stem}_sortie{k}{target.suffix}"),
+                   thin=args.thin, tolerance_m=args.thin_tolerance_m, labels=True, force=args.force)
 
 
 def sortie_table(plan) -> str:

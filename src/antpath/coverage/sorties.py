@@ -31,7 +31,7 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -53,6 +53,11 @@ class Sortie:
     seconds: float
     coverage_gained: float
     path: np.ndarray = field(repr=False, compare=False)
+    segments: list = field(default_factory=list, repr=False, compare=False)  # kinds along ``path``
+
+    def as_result(self, result):
+        """``result`` with this sortie's path and segments (for the poses writer and figures)."""
+        return replace(result, path=self.path, segments=self.segments)
 
     def to_dict(self) -> dict:
         return {"start": self.start, "end": self.end, "length_m": self.length_m, "seconds": self.seconds,
@@ -203,12 +208,28 @@ def _measured(result, costs: _Costs, cuts: list[tuple[int, int]]) -> list[Sortie
         parts = [costs.graph.path(costs.dock, tuple(costs.path[i].tolist())), costs.path[i:j + 1],
                  costs.graph.path(tuple(costs.path[j].tolist()), costs.dock)]
         pts = np.concatenate([parts[0][:-1], parts[1], parts[2][1:]])
+        segments = _segments(result.segments, i, j, len(parts[0]) - 1, len(pts) - 1)
         length = path_length_cells(pts) * costs.res
         seconds = length / costs.speed + rotations(pts)[1] / costs.turn
         before = int((done & sweepable).sum())
         swept(costs.path[i:j + 1], done.shape, float(result.parameters.get("robot_radius_cells", 1.0)), done)
         gained = (int((done & sweepable).sum()) - before) / total
-        out.append(Sortie(i, j, length, seconds, gained, pts))
+        out.append(Sortie(i, j, length, seconds, gained, pts, segments))
+    return out
+
+
+def _segments(segments, i: int, j: int, start: int, last: int) -> list:
+    """The plan's segments within vertices i..j, shifted to begin at ``start``, between two transit legs."""
+    from .result import Segment
+
+    out = [Segment("transit", 0, start)] if start > 0 else []
+    for seg in segments:
+        a, b = max(seg.start, i), min(seg.end, j)
+        if a < b:
+            out.append(Segment(seg.kind, a - i + start, b - i + start))
+    end = j - i + start
+    if last > end:
+        out.append(Segment("transit", end, last))
     return out
 
 
