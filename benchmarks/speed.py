@@ -16,11 +16,12 @@ the result is the same for any thread count, which the script checks too). Maps:
 ``ns/step`` is wall time, ``cpu ns`` this process's CPU time (every thread) per step: on a
 machine shared with other work the first also counts the waits for a core. ``ratio`` is
 cpu ns over demo30's (same algorithm and threads); ``x1 thread`` is the wall time with
-1 thread over this row's. Then the kernels' compile time (fresh processes:
-cold, empty numba cache; warm, loading it) and, with ``--python``, the per-ant Python loop
-that peer projects write, on demo30 and random 256.
+1 thread over this row's. Then one iteration's walks alone on an open map, by thread
+count (the fastest of 15: what the walks take on free cores); the kernels' compile time
+(fresh processes: cold, empty numba cache; warm, loading it) and, with ``--python``, the
+per-ant Python loop that peer projects write, on demo30 and random 256.
 
-    python benchmarks/speed.py [--sizes 256,512,1024] [--threads 1,2] [--repeats 3] [--python]
+    python benchmarks/speed.py [--sizes 256,512,1024] [--threads 1,2] [--repeats 3] [--walks-size 512] [--python]
 """
 
 from __future__ import annotations
@@ -112,6 +113,47 @@ def speed_table(sizes: list[int], threads: list[int], repeats: int) -> None:
     print("Targets: 256^2 and 1024^2 within 1.5x demo30's ns/step; 2 threads >= 1.6x one thread on 512^2 and larger.")
 
 
+def walk_scaling(size: int, threads: list[int], repeats: int = 15) -> None:
+    """One iteration's walks alone (tiaco, open map, from iteration 41), the fastest of ``repeats``.
+
+    The fastest of many short calls is the time the walks take when the cores are free: a
+    busy machine only ever adds to it. Every thread count walks its own colony, the same
+    one (same seed, 40 iterations run), through the same iterations.
+    """
+    import numba
+
+    from antpath.aco import colony, kernel
+
+    colony.ensure_compiled(parallel=True)
+    grid, goal = random_map(size, 0.0), (size - 1, size - 1)
+    runs = {}
+    for t in threads:
+        c = colony._setup(grid, (0, 0), goal, TABLE1, 1, {}, threads=t)
+        record = colony._Record()
+        for n in range(1, 41):
+            colony._iterate(c, n, record, None)
+        runs[t] = c
+    fastest = {t: float("inf") for t in threads}
+    cells = {t: [] for t in threads}
+    before = numba.get_num_threads()
+    for n in range(41, 41 + repeats):
+        for t, c in runs.items():
+            walk = kernel.construct_walks if t == 1 else kernel.construct_walks_parallel
+            numba.set_num_threads(min(t, numba.config.NUMBA_NUM_THREADS))
+            t0 = time.perf_counter()
+            counts = walk(c.walk_map, c.tau.lazy(), c.walk_rule, c.start, c.goal, TABLE1.ants, c.seed_word, n, c.out)
+            fastest[t] = min(fastest[t], time.perf_counter() - t0)
+            cells[t].append(counts[2])
+    numba.set_num_threads(before)
+    if any(cells[t] != cells[threads[0]] for t in threads):
+        raise SystemExit("the threaded walks differ from the one-thread walks")
+    per = statistics.mean(cells[threads[0]])
+    print(f"one iteration's walks alone (open {size}, tiaco, iterations 41-{40 + repeats}, {per:,.0f} cells each, "
+          f"fastest of {repeats}):")
+    for t in threads:
+        print(f"  {t} thread(s): {fastest[t] * 1e3:6.2f} ms  ({fastest[threads[0]] / fastest[t]:.2f}x)")
+
+
 def python_colony(grid: GridMap, ants: int, iterations: int, seed: int):
     """Basic ACO as peer projects write it: a Python loop per ant and per step.
 
@@ -195,6 +237,8 @@ def main() -> None:
     parser.add_argument("--sizes", type=_numbers, default=[256, 512, 1024], help="map sizes besides demo30")
     parser.add_argument("--threads", type=_numbers, default=[1, 2], help="thread counts (the first is the baseline)")
     parser.add_argument("--repeats", type=int, default=3, help="seeds per row (medians are reported)")
+    parser.add_argument("--walks-size", type=int, default=512,
+                        help="open map of the walks-alone timing (512: tiaco's iterations walk ~74,000 cells)")
     parser.add_argument("--python", action="store_true", help="also time the per-ant Python loop")
     parser.add_argument("--no-compile", action="store_true", help="skip the compile-time line")
     args = parser.parse_args()
@@ -205,6 +249,9 @@ def main() -> None:
         print(f"kernel compile: {cold:.2f} s cold (empty cache), {warm:.2f} s warm (cache load), once per process; "
               f"the threaded walk kernel, on its first use: {cold_threads:.2f} s cold, {warm_threads:.2f} s warm\n")
     speed_table(args.sizes, args.threads, args.repeats)
+    if len(args.threads) > 1:
+        print()
+        walk_scaling(args.walks_size, args.threads)
     if args.python:
         print()
         python_table(args.repeats)

@@ -107,7 +107,7 @@ def empirical_step(moves, weight, cell, visited, q0, draws=20000, seed=3):
     tau = np.array(weight, dtype=float)
     n_cells = table.shape[0]
     out = kernel.WalkBuffers(
-        np.zeros((2, draws), np.int32).T, np.zeros((2, draws), np.int8).T, np.zeros(draws, np.int64),
+        np.zeros((draws, 2), np.int32), np.zeros((draws, 2), np.int8), np.zeros(draws, np.int64),
         np.zeros(draws, np.int64), np.zeros(draws, np.int64), np.zeros(draws, np.int8), np.zeros(draws, np.int64),
         np.zeros((1, n_cells), np.int32), np.zeros(draws), np.zeros(draws, np.int64),
     )

@@ -34,9 +34,8 @@ def random_grid(seed: int, size: int = 8, density: float = 0.25) -> GridMap:
 
 def walk_buffers(ants: int, max_steps: int, n_cells: int, walkers: int = 1):
     return dict(
-        # step-major, as the colony allocates them (one compiled kernel for both)
-        path_cells=np.zeros((max_steps + 1, ants), np.int32).T,
-        path_moves=np.zeros((max_steps + 1, ants), np.int8).T,
+        path_cells=np.zeros((ants, max_steps + 1), np.int32),
+        path_moves=np.zeros((ants, max_steps + 1), np.int8),
         path_len=np.zeros(ants, np.int64),
         n_straight=np.zeros(ants, np.int64),
         n_diagonal=np.zeros(ants, np.int64),

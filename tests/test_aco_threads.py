@@ -157,3 +157,25 @@ def test_bad_thread_counts_are_refused(threads):
 def test_bad_thread_count_on_the_command_line_is_one_line(capsys):
     code, out, err = run(capsys, "plan", "demo20", "--algorithm", "tiaco", "--threads", "-1")
     assert_one_line_error(code, out, err, ["threads", "got -1"])
+
+
+def test_big_buffers_are_mapped_pages_small_ones_plain_arrays():
+    import mmap
+
+    from antpath.aco.buffers import MAPPED_FROM_BYTES, lazy_zeros
+
+    def mapped(a) -> bool:
+        while a is not None and not isinstance(a, mmap.mmap):
+            a = getattr(a, "base", None) if isinstance(a, np.ndarray) else getattr(a, "obj", None)
+        return a is not None
+
+    big = lazy_zeros((MAPPED_FROM_BYTES // 8, 2), np.int32)
+    assert mapped(big) and big.shape == (MAPPED_FROM_BYTES // 8, 2) and big.dtype == np.int32
+    assert big.flags.c_contiguous and big.flags.writeable and not big.any()
+    big[-1, 1] = 7
+    assert big.sum() == 7
+    small = lazy_zeros(10, np.uint8)
+    assert not mapped(small) and small.tolist() == [0] * 10
+    # a run's tau and heuristic on a big map are such mapped buffers
+    setup = colony._setup(GridMap(np.zeros((400, 400), dtype=bool)), (0, 0), (399, 399), PRESETS["aco"], 1, {})
+    assert mapped(setup.tau.tau) and mapped(setup.walk_map.eta_beta) and mapped(setup.out.cells)

@@ -6,7 +6,7 @@ asks the evaporation schedule for rho and the deposit rule for the pheromone upd
 and records the iteration's statistics.
 
 Set-up costs what the ants walk, not the size of the map: the buffers are allocated
-zeroed (a big map's memory is mapped only where a walk writes), the heuristic and the
+zeroed (:func:`.buffers.lazy_zeros`: a big map's memory is mapped only where a walk writes), the heuristic and the
 pheromone of a cell are formed the first time an ant stands on it (:mod:`.kernel`), and
 what depends on the map alone (the neighbour table, the free cells) is built once per
 map and kept for every later run on it.
@@ -50,6 +50,7 @@ from ..metrics import count_turns, octile, path_length
 from ..result import PlanResult
 from ..warmup import warm_once
 from . import kernel
+from .buffers import lazy_zeros
 from .config import ColonyConfig, check_threads
 from .pheromone import Pheromone
 from .rules import (
@@ -91,7 +92,6 @@ def _warm() -> None:
     """The warm-up: each kernel once on a tiny problem."""
     # pragma: no mutate start (a warm-up: what it runs changes only when the kernels compile, see docs/mutation.md)
     grid = GridMap(np.zeros((1, 2), dtype=bool))
-    # two ants: with one, the step-major walk buffers would also pass for C-ordered (another compile)
     preset = ColonyConfig(ants=2, iterations=2, backtrack=True, q0=0.5, local_xi=0.1)
     for alpha in (1.0, 2.0):  # the walk has an alpha == 1 fast path: compile both types alike
         for deposit in ("all", "acs"):
@@ -328,7 +328,7 @@ def _setup(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: i
     g = grid.index(goal)
     heuristic = kernel.Heuristic(grid.width, g, float(config.beta), config.distance == "goal",
                                  bool(config.directional), config.direction_reading == "deviation")
-    walk_map = kernel.WalkMap(moves, np.zeros((n_cells, 8)), np.zeros(n_cells, dtype=np.uint8), heuristic)
+    walk_map = kernel.WalkMap(moves, lazy_zeros((n_cells, 8)), lazy_zeros(n_cells, np.uint8), heuristic)
     tau0 = initial_pheromone(config, n_free, start, goal)
     tau = Pheromone(n_cells, config.iterations, tau0)
     if eager:
@@ -338,14 +338,12 @@ def _setup(grid: GridMap, start: Cell, goal: Cell, config: ColonyConfig, seed: i
     walk_rule = kernel.WalkRule(float(config.alpha), float(config.q0), bool(config.backtrack), float(config.local_xi),
                                 float(tau0 if config.local_xi > 0 else 0.0), int(max_steps))
     ants = config.ants
-    # np.empty: the kernel writes a walk before anything reads it, and pages no walk
-    # reaches are never touched (a long bound costs address space, not memory); step-major
-    # (a transposed view), so the ants' first steps share pages and the memory a run touches
-    # is ants x its longest walk, not a (huge) page per ant
+    # lazy_zeros: pages no walk reaches are never touched (a long bound costs address space,
+    # not memory), and each ant's row is its own (threads never write one cache line)
     out = kernel.WalkBuffers(
-        np.empty((max_steps + 1, ants), dtype=np.int32).T, np.empty((max_steps + 1, ants), dtype=np.int8).T,
+        lazy_zeros((ants, max_steps + 1), np.int32), lazy_zeros((ants, max_steps + 1), np.int8),
         np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64), np.zeros(ants, dtype=np.int64),
-        np.zeros(ants, dtype=np.int8), np.zeros(ants, dtype=np.int64), np.zeros((n_walkers, n_cells), dtype=np.int32),
+        np.zeros(ants, dtype=np.int8), np.zeros(ants, dtype=np.int64), lazy_zeros((n_walkers, n_cells), np.int32),
         np.empty(ants), np.empty(ants, dtype=np.int64),
     )
     schedule, deposit_rule = _rules(config)

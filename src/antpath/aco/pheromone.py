@@ -28,6 +28,7 @@ import math
 import numpy as np
 
 from . import kernel
+from .buffers import lazy_zeros
 
 
 class Pheromone:
@@ -36,9 +37,9 @@ class Pheromone:
     def __init__(self, n_cells: int, iterations: int, initial: float):
         self.initial = float(initial)
         # zeros, not full: a big map's pages are mapped only where a row is written
-        self.tau = np.zeros((n_cells, 8))
+        self.tau = lazy_zeros((n_cells, 8))
         # the epoch each cell's row is current at; 0 (kernel.UNTOUCHED): no row yet
-        self.epoch = np.zeros(n_cells, dtype=np.int64)
+        self.epoch = lazy_zeros(n_cells, np.int64)
         # row m (m >= 2): keep, floor, ceiling of the settle that ends epoch m - 1, and the
         # value of an untouched edge after it; rows 0 and 1 are the identity and tau_0
         self.settles = np.zeros((iterations + 2, 4))
