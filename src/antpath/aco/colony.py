@@ -102,10 +102,11 @@ def _warm() -> None:
 def _warm_parallel() -> None:
     """The threaded walk kernel once, on two ants (called directly: so short a run would not start threads)."""
     # pragma: no mutate start (a warm-up, as _warm)
-    # threads that spin while they wait for the next iteration take a core from the main thread's
-    # updates (and from everyone else on a shared machine; twice the CPU and half the speed measured
-    # here): OpenMP threads that sleep instead, unless the environment says otherwise. Read once,
-    # when the threads first start: now.
+    # under GNU OpenMP (NUMBA_THREADING_LAYER=omp; antpath._threads picks a fork-safe layer
+    # otherwise) threads that spin while they wait for the next iteration take a core from the
+    # main thread's updates and from everyone else on a shared machine (twice the CPU, half the
+    # speed measured here): threads that sleep instead, unless the environment says otherwise.
+    # Read once, when the threads first start: now.
     os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
     grid = GridMap(np.zeros((1, 2), dtype=bool))
     colony = _setup(grid, (0, 0), (0, 1), ColonyConfig(ants=2, iterations=2), 1, {}, threads=2)
