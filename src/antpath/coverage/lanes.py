@@ -43,7 +43,7 @@ import numpy as np
 
 from ..errors import InvalidParameter
 from .decomposition import BCell
-from .transit import MaskGraph, _legs_free
+from .transit import MaskGraph, _legs_free, write_legs
 
 
 @dataclass(frozen=True)
@@ -192,14 +192,9 @@ def two_legs(a: tuple[int, int], b: tuple[int, int], diagonal_first: bool) -> np
     >>> two_legs((0, 0), (3, 1), True).tolist()
     [[0, 0], [1, 1], [2, 1], [3, 1]]
     """
-    dr, dc = b[0] - a[0], b[1] - a[1]
-    sr, sc = int(np.sign(dr)), int(np.sign(dc))
-    n_diag = min(abs(dr), abs(dc))
-    n_straight = max(abs(dr), abs(dc)) - n_diag
-    straight = (sr, 0) if abs(dr) > abs(dc) else (0, sc)
-    legs = [((sr, sc), n_diag), (straight, n_straight)]
-    steps = [step for step, n in (legs if diagonal_first else legs[::-1]) for _ in range(n)]
-    return np.cumsum(np.array([a, *steps], np.int64).reshape(-1, 2), axis=0)
+    out = np.empty((max(abs(b[0] - a[0]), abs(b[1] - a[1])) + 1, 2), np.int64)
+    write_legs(int(a[0]), int(a[1]), int(b[0]), int(b[1]), diagonal_first, out)
+    return out
 
 
 def sweep_path(lanes: list[Lane], variant: Variant, connector: Connector) -> tuple[np.ndarray, list]:

@@ -38,6 +38,7 @@ import time
 
 import numpy as np
 
+from ..errors import NoPath
 from .assemble import PathBuilder
 from .evaluate import swept
 from .mopup import spots
@@ -180,9 +181,8 @@ class RoomProblem:
         """The driven transit (the room's own cells between drives, as priced)."""
         if between_drives:
             try:
-                if math.isfinite(float(self.graph.distances([a], [b])[0, 0])):
-                    return self.graph.path(a, b)
-            except Exception:  # noqa: BLE001 - any failure falls back to the whole map
+                return self.graph.path(a, b)
+            except NoPath:  # the room's cells alone do not join them: priced on the whole map too
                 pass
         return self.full.path(a, b)
 
@@ -218,7 +218,6 @@ class Chain:
         self.space, self.problems, self.visit, self.anchors = space, problems, visit, anchors
         self.full, self.timer, self.clock, self.mopup = full, timer, clock, mopup
         self.builder = PathBuilder()
-        self.results: list[OrderResult] = []
         self.instances: list[GTSPInstance] = []
         self.mopup_spots = 0
 
@@ -242,7 +241,6 @@ class Chain:
             instance = problem.instance(at, self._heading(), target)
         self.instances.append(instance)
         chosen = order_room(instance)
-        self.results.append(chosen)
         start = self.builder.n_points - 1
         with self.clock("assembly"):
             for pos, node in enumerate(chosen.tour[1:]):

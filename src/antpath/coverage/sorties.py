@@ -139,20 +139,20 @@ class _Costs:
         self.leg_m = legs
         self.unit = unit
 
-    def work(self, i, j) -> np.ndarray:
+    def work(self, i, j, unit: str | None = None) -> np.ndarray:
         metres = self.metres[j] - self.metres[i]
-        if self.unit == "m":
+        if (unit or self.unit) == "m":
             return metres
         return metres / self.speed + (self.turns[np.maximum(np.asarray(j) - 1, 0)] - self.turns[i]) / self.turn
 
-    def leg(self, i) -> np.ndarray:
+    def leg(self, i, unit: str | None = None) -> np.ndarray:
         # a half turn where the robot leaves the plan or rejoins it (the legs' own turns are measured after)
         leg = self.leg_m[i]
-        at_dock = leg == 0
-        return leg if self.unit == "m" else np.where(at_dock, 0.0, leg / self.speed + math.pi / self.turn)
+        return leg if (unit or self.unit) == "m" else np.where(leg == 0, 0.0, leg / self.speed + math.pi / self.turn)
 
-    def sortie(self, i, j) -> np.ndarray:
-        return self.leg(i) + self.work(i, j) + self.leg(j)
+    def sortie(self, i, j, unit: str | None = None) -> np.ndarray:
+        """Cost of the sortie i..j in the budget's unit (or in ``unit``)."""
+        return self.leg(i, unit) + self.work(i, j, unit) + self.leg(j, unit)
 
     def reach_m(self, cap: float) -> float:
         """The most path metres one sortie can hold (its work alone within ``cap``)."""
@@ -175,8 +175,6 @@ def _optimal(costs: _Costs, n: int, cap: float, charge_s: float) -> list[tuple[i
     best = np.full(n, np.inf)
     back = np.zeros(n, np.int64)
     best[0] = 0.0
-    seconds = _Costs.__new__(_Costs)
-    seconds.__dict__.update(costs.__dict__, unit="s")
     reach = costs.reach_m(cap)
     for j in range(1, n):
         # only vertices within one sortie's worth of path before j can start its sortie
@@ -186,7 +184,7 @@ def _optimal(costs: _Costs, n: int, cap: float, charge_s: float) -> list[tuple[i
         ok = costs.sortie(i, j) <= cap
         if not ok.any():
             continue
-        total = best[i] + seconds.sortie(i, j) + np.where(i > 0, charge_s, 0.0)
+        total = best[i] + costs.sortie(i, j, "s") + np.where(i > 0, charge_s, 0.0)
         total[~ok] = np.inf
         k = int(np.argmin(total))
         best[j], back[j] = total[k], int(i[k])

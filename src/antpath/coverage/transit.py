@@ -108,6 +108,29 @@ def _legs_free(mask, a_r, a_c, b_r, b_c, diagonal_first):
 
 
 @njit(cache=True)
+def write_legs(a_r, a_c, b_r, b_c, diagonal_first, out):
+    """Write the two-leg octile path a -> b (both ends) into ``out``; return its point count."""
+    dr, dc = b_r - a_r, b_c - a_c
+    sr, sc = (dr > 0) - (dr < 0), (dc > 0) - (dc < 0)
+    n_diag = min(abs(dr), abs(dc))
+    n_straight = max(abs(dr), abs(dc)) - n_diag
+    tr, tc = (sr, 0) if abs(dr) > abs(dc) else (0, sc)
+    r, c = a_r, a_c
+    out[0, 0], out[0, 1] = r, c
+    n = 1
+    for leg in range(2):
+        diagonal = (leg == 0) == diagonal_first
+        for _ in range(n_diag if diagonal else n_straight):
+            if diagonal:
+                r, c = r + sr, c + sc
+            else:
+                r, c = r + tr, c + tc
+            out[n, 0], out[n, 1] = r, c
+            n += 1
+    return n
+
+
+@njit(cache=True)
 def _straighten(points, mask, out):
     """Greedy string pulling under the octile metric (see :func:`straighten`); returns the count in ``out``."""
     m = points.shape[0]
@@ -123,27 +146,8 @@ def _straighten(points, mask, out):
                 misses += 1
                 if misses > 16:  # the wall is between us: a later point will not come free again soon
                     break
-        # write the legs from points[i] to points[best]
-        r, c = points[i, 0], points[i, 1]
-        b_r, b_c = points[best, 0], points[best, 1]
-        dr, dc = b_r - r, b_c - c
-        sr, sc = (dr > 0) - (dr < 0), (dc > 0) - (dc < 0)
-        n_diag = min(abs(dr), abs(dc))
-        n_straight = max(abs(dr), abs(dc)) - n_diag
-        tr, tc = (sr, 0) if abs(dr) > abs(dc) else (0, sc)
-        out[n, 0], out[n, 1] = r, c
-        n += 1
-        for leg in range(2):
-            diagonal = (leg == 0) == best_first
-            steps = n_diag if diagonal else n_straight
-            for _ in range(steps):
-                if diagonal:
-                    r, c = r + sr, c + sc
-                else:
-                    r, c = r + tr, c + tc
-                out[n, 0], out[n, 1] = r, c
-                n += 1
-        n -= 1  # points[best] starts the next run
+        n += write_legs(points[i, 0], points[i, 1], points[best, 0], points[best, 1], best_first, out[n:]) - 1
+        # points[best] starts the next run
         i = best
     out[n, 0], out[n, 1] = points[m - 1, 0], points[m - 1, 1]
     return n + 1

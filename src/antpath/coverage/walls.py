@@ -35,7 +35,7 @@ from scipy import ndimage
 from .assemble import bad_steps
 from .edges import perimeter
 from .lanes import Connector
-from .transit import _legs_free
+from .transit import _legs_free, write_legs
 
 #: a closed loop offers this many start points (each either way round)
 LOOP_STARTS = 4
@@ -160,30 +160,6 @@ def pull_straight(points: np.ndarray, reach: np.ndarray, strip: np.ndarray, radi
 
 
 @njit(cache=True)
-def _legs(a_r, a_c, b_r, b_c, diagonal_first, buf):
-    """Write the two-leg path a -> b into ``buf``; return its point count."""
-    dr, dc = b_r - a_r, b_c - a_c
-    sr, sc = (dr > 0) - (dr < 0), (dc > 0) - (dc < 0)
-    n_diag = min(abs(dr), abs(dc))
-    n_straight = max(abs(dr), abs(dc)) - n_diag
-    tr, tc = (sr, 0) if abs(dr) > abs(dc) else (0, sc)
-    r, c = a_r, a_c
-    buf[0, 0], buf[0, 1] = r, c
-    n = 1
-    for leg in range(2):
-        diagonal = (leg == 0) == diagonal_first
-        steps = n_diag if diagonal else n_straight
-        for _ in range(steps):
-            if diagonal:
-                r, c = r + sr, c + sc
-            else:
-                r, c = r + tr, c + tc
-            buf[n, 0], buf[n, 1] = r, c
-            n += 1
-    return n
-
-
-@njit(cache=True)
 def _near_legs(r, c, legs, n_legs, r2):
     """True when cell (r, c) is within sqrt(r2) of the polyline through the leg cells."""
     for q in range(n_legs):
@@ -248,7 +224,7 @@ def _pull(points, reach, strip, radius, span, loss, out):
             if max(abs(points[j, 0] - points[i, 0]), abs(points[j, 1] - points[i, 1])) <= span:
                 for first in (True, False):
                     if _legs_free(reach, points[i, 0], points[i, 1], points[j, 0], points[j, 1], first):
-                        n_legs = _legs(points[i, 0], points[i, 1], points[j, 0], points[j, 1], first, buf)
+                        n_legs = write_legs(points[i, 0], points[i, 1], points[j, 0], points[j, 1], first, buf)
                         saved = _turning(points, i, j) - _turning(buf, 0, n_legs - 1)
                         if n_legs <= j - i + 1 and _lost(points, i, j, buf, n_legs, strip, radius) <= loss * max(0.0, saved):
                             best = j
