@@ -45,6 +45,7 @@ from ..errors import InvalidMap, InvalidParameter, NothingAdmissible, RoomLabels
 from ..grid import GridMap
 from . import cover
 from .result import CoverResult
+from .rooms import read_labels
 
 #: labels with less free floor than this (m^2; cells on a map without resolution) are no room
 MIN_ROOM_M2 = 0.5
@@ -94,22 +95,7 @@ def read_room_labels(source: Any, like: GridMap) -> np.ndarray:
 def _read_file(path: Path) -> np.ndarray:
     if not path.is_file():
         raise InvalidMap(f"room labels {path} not found; give a labels image or .npy of the map's size")
-    if path.suffix.lower() == ".npy":
-        try:
-            return np.load(path, allow_pickle=False)
-        except (OSError, ValueError) as exc:
-            raise InvalidMap(f"cannot read room labels {path}: {exc}") from None
-    try:
-        from PIL import Image
-
-        with Image.open(path) as im:
-            pixels = np.asarray(im.convert("RGB")).astype(np.int64)
-    except (OSError, ValueError) as exc:
-        raise InvalidMap(f"cannot read room labels image {path}: {exc}") from None
-    key = (pixels[..., 0] << 16) | (pixels[..., 1] << 8) | pixels[..., 2]
-    colours, inverse = np.unique(key, return_inverse=True)
-    labels = inverse.reshape(key.shape) + (0 if colours[0] == 0 else 1)  # black (key 0) sorts first: label 0
-    return labels
+    return read_labels(path, black_is_room=False)  # in a ground-truth image black is no room
 
 
 def room_areas(grid: GridMap, labels: np.ndarray, min_room_m2: float = MIN_ROOM_M2) -> tuple[dict[int, float], list[int]]:

@@ -131,7 +131,7 @@ def _watershed(space: Space, half_door: float) -> np.ndarray:
 
 def _given(rooms, space: Space) -> np.ndarray:
     if isinstance(rooms, (str, Path)):
-        arr = _read_labels(Path(rooms))
+        arr = read_labels(Path(rooms))
         name = f"room labels {rooms}"
     else:
         arr = np.asarray(rooms)
@@ -155,7 +155,21 @@ def _given(rooms, space: Space) -> np.ndarray:
     return labels
 
 
-def _read_labels(path: Path) -> np.ndarray:
+def read_labels(path: Path, black_is_room: bool = True) -> np.ndarray:
+    """Room labels from a ``.npy`` or an image (each distinct colour a room, 1..k; black 0 unless ``black_is_room``).
+
+    Raises
+    ------
+    InvalidMap
+        A file that cannot be read.
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, pathlib
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "l.npy"; np.save(f, np.array([[1, 2]]))
+    >>> read_labels(f).tolist()
+    [[1, 2]]
+    """
     if path.suffix.lower() == ".npy":
         try:
             return np.load(path, allow_pickle=False)
@@ -171,8 +185,9 @@ def _read_labels(path: Path) -> np.ndarray:
     # every distinct colour is a room
     flat = pixels.reshape(-1, 3).astype(np.int64)
     key = (flat[:, 0] << 16) | (flat[:, 1] << 8) | flat[:, 2]
-    _, inverse = np.unique(key, return_inverse=True)  # colours are sparse 24-bit keys: sort them
-    return inverse.reshape(pixels.shape[:2]) + 1
+    colours, inverse = np.unique(key, return_inverse=True)  # colours are sparse 24-bit keys: sort them
+    # black (key 0) sorts first: with black_is_room False it is label 0, no room
+    return inverse.reshape(pixels.shape[:2]) + (1 if black_is_room or colours[0] != 0 else 0)
 
 
 def _split_pieces(labels: np.ndarray) -> np.ndarray:
